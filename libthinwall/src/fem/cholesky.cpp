@@ -5,14 +5,16 @@
 //   Y    = L_RJ L_JJ^-1
 //   Z_RJ = -Z_RR Y                        (Z_RR gathered from ancestors: the fill property puts
 //   Z_JJ = L_JJ^-T L_JJ^-1 - Y^T Z_RJ      every (R, R) pair inside their part of the pattern)
-// Z is stored in the layout of L (Lx, Lpi, Lpx, Lsuper). A supernode only reads its ancestors,
-// so disjoint subtrees of the supernodal elimination tree run on different threads; the top of
-// the tree (few, large supernodes) runs with multithreaded BLAS instead.
+// Each supernode's block of Z has the layout of its block of L. A supernode only reads its
+// ancestors, so disjoint subtrees of the supernodal elimination tree run on different threads;
+// the top of the tree (few, large supernodes) runs with multithreaded BLAS instead. Below the
+// top, a block lives on its thread's stack only until its subtree is done (the requested entries
+// are copied out first): the live blocks are one root path, a fraction of the whole Z, and the
+// stack's memory is reused from subtree to subtree instead of faulting in fresh pages.
 #include "fem/cholesky.hpp"
 
 #include <cblas.h>
 #include <cholmod.h>
-#include <sys/mman.h>
 
 #include <algorithm>
 #include <atomic>
@@ -138,28 +140,6 @@ struct SolveWorkspace {
   }
 };
 
-// An uninitialised array in anonymous memory backed by transparent huge pages where the system
-// allows it: the selected inverse is as large as the factor (1.5 GB for a 50k-vertex bottle),
-// and faulting it in 4 KiB pages cost about a tenth of the selected inversion's CPU time.
-class HugeArray {
- public:
-  explicit HugeArray(size_t count) : bytes_(std::max<size_t>(1, count) * sizeof(double)) {
-    void* p = ::mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) throw std::bad_alloc();
-    ::madvise(p, bytes_, MADV_HUGEPAGE);  // advisory: ignored where THP is off
-    data_ = static_cast<double*>(p);
-  }
-  ~HugeArray() { ::munmap(data_, bytes_); }
-  HugeArray(const HugeArray&) = delete;
-  HugeArray& operator=(const HugeArray&) = delete;
-  double* get() const { return data_; }
-  double operator[](size_t i) const { return data_[i]; }
-
- private:
-  size_t bytes_;
-  double* data_;
-};
-
 // Per-thread dense buffers of the selected inversion.
 struct SelInvBuffers {
   std::vector<double> inv_diag, y, zrr;
@@ -202,10 +182,13 @@ struct SparseCholesky::Impl {
   // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
   // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.
   void check_pivots(const LowerCsc& a) const;
-  // The Takahashi step of supernode sn: fills its part of z from L and the ancestors' part of z.
-  void selinv_supernode(int64_t sn, double* z, SelInvBuffers& buf) const;
-  // Z = (L L^T)^-1 on the pattern of L, in the layout of L.
-  std::unique_ptr<HugeArray> selected_inverse(int threads, const FractionProgress& progress) const;
+  // The Takahashi step of supernode sn: fills its block of Z (out, the layout of its block of L)
+  // from L and the blocks of its ancestors (block[a] for every ancestor a).
+  void selinv_supernode(int64_t sn, const double* const* block, double* out, SelInvBuffers& buf) const;
+  // Z = (L L^T)^-1 on the pattern of L, supernode by supernode; take(sn, z_sn) is called once per
+  // supernode (on any worker thread) while its block is alive, to copy out what the caller needs.
+  void selected_inverse(int threads, const FractionProgress& progress,
+                        const std::function<void(int64_t, const double*)>& take) const;
 };
 
 namespace {
@@ -503,12 +486,12 @@ int64_t SparseCholesky::Impl::locate(int32_t i, int32_t j) const {
 
 bool SparseCholesky::in_pattern(int32_t i, int32_t j) const { return impl_->locate(i, j) >= 0; }
 
-void SparseCholesky::Impl::selinv_supernode(int64_t sn, double* z, SelInvBuffers& buf) const {
+void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* block, double* zs,
+                                            SelInvBuffers& buf) const {
   const Impl& m = *this;
   const int64_t k1 = m.super()[sn], k2 = m.super()[sn + 1];
   const int64_t nc = k2 - k1, nr = m.pi()[sn + 1] - m.pi()[sn], r = nr - nc;
   const double* l = m.x() + m.px()[sn];
-  double* zs = z + m.px()[sn];
   const int64_t* rows = m.s() + m.pi()[sn] + nc;  // the r rows below the diagonal block
   const int inc = static_cast<int>(nc);
   int info = 0;
@@ -550,7 +533,7 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, double* z, SelInvBuffers
         pos[b] = t;
       }
       for (int64_t c = a; c < a1; ++c) {
-        const double* zc = z + m.px()[anc] + (rows[c] - a1k) * anr;
+        const double* zc = block[anc] + (rows[c] - a1k) * anr;
         double* out = zrr + c * r;
         for (int64_t b = c; b < r; ++b) out[b] = zc[pos[b]];
       }
@@ -577,26 +560,30 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, double* z, SelInvBuffers
     for (int64_t r2 = c + 1; r2 < nc; ++r2) zs[r2 * nr + c] = zs[c * nr + r2];
 }
 
-std::unique_ptr<HugeArray> SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress) const {
+void SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress,
+                                            const std::function<void(int64_t, const double*)>& take) const {
   const int64_t ns = nsuper();
-  auto z = std::make_unique<HugeArray>(factor->xsize);
 
-  // Supernodal elimination tree (postordered: a parent comes after its children), the work of
-  // each supernode (flops of its step) and of each subtree.
-  std::vector<int64_t> parent(ns, -1), first(ns);
+  // Supernodal elimination tree (postordered: a parent comes after its children, and the subtree
+  // of sn is the range [first[sn], sn]), the work of each supernode (flops of its step) and of
+  // each subtree, and the stack a subtree needs (its largest root path of blocks).
+  std::vector<int64_t> parent(ns, -1), first(ns), size(ns), stack_need(ns, 0);
   std::vector<double> work(ns), subtree(ns);
   std::vector<std::vector<int64_t>> children(ns);
   for (int64_t sn = 0; sn < ns; ++sn) {
-    const double nc = static_cast<double>(super()[sn + 1] - super()[sn]);
-    const double r = static_cast<double>(pi()[sn + 1] - pi()[sn]) - nc;
-    work[sn] = 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1;
-    if (r > 0) parent[sn] = super_of[s()[pi()[sn] + static_cast<int64_t>(nc)]];
+    const int64_t nc = super()[sn + 1] - super()[sn], nr = pi()[sn + 1] - pi()[sn];
+    const double c = static_cast<double>(nc), r = static_cast<double>(nr - nc);
+    size[sn] = nc * nr;
+    work[sn] = 2 * c * c * c / 3 + 2 * r * c * c + 2 * r * r * c + r * r + 1;
+    if (nr > nc) parent[sn] = super_of[s()[pi()[sn] + nc]];
     first[sn] = sn;
   }
   for (int64_t sn = 0; sn < ns; ++sn) {
     subtree[sn] += work[sn];
+    stack_need[sn] += size[sn];  // under the largest of its children's paths
     if (parent[sn] >= 0) {
       subtree[parent[sn]] += subtree[sn];
+      stack_need[parent[sn]] = std::max(stack_need[parent[sn]], stack_need[sn]);
       first[parent[sn]] = std::min(first[parent[sn]], first[sn]);
       children[parent[sn]].push_back(sn);
     }
@@ -638,26 +625,48 @@ std::unique_ptr<HugeArray> SparseCholesky::Impl::selected_inverse(int threads, c
     progress(std::min(1.0, static_cast<double>(done_units.load()) * unit / total));
   };
 
+  // Where each live block is: the top's blocks stay for the whole run (every subtree reads them).
+  std::vector<const double*> block(ns, nullptr);
+  int64_t top_size = 0;
+  for (int64_t sn : top) top_size += size[sn];
+  const std::unique_ptr<double[]> top_blocks(new double[std::max<int64_t>(1, top_size)]);
   {
     SelInvBuffers buf;
     BlasThreads blas(nthreads);
+    double* next_block = top_blocks.get();
     for (int64_t sn : top) {
-      selinv_supernode(sn, z->get(), buf);
+      selinv_supernode(sn, block.data(), next_block, buf);
+      block[sn] = next_block;
+      take(sn, next_block);
+      next_block += size[sn];
       add_done(work[sn]);
       report();
     }
   }
 
+  int64_t stack_size = 1;
+  for (int64_t root : subtrees) stack_size = std::max(stack_size, stack_need[root]);
   BlasThreads blas(1);
   std::atomic<size_t> next{0};
   run_on_threads(
       std::min<int>(nthreads, static_cast<int>(subtrees.size())),
       [&](bool on_caller, const std::atomic<bool>& stop) {
         SelInvBuffers buf;
+        const std::unique_ptr<double[]> stack(new double[stack_size]);
+        std::vector<std::pair<int64_t, int64_t>> live;  // (supernode, offset in stack), a root path
         for (size_t t = next++; t < subtrees.size() && !stop; t = next++) {
           const int64_t root = subtrees[t];
+          live.clear();
+          // Reverse postorder visits a node after its parent; a block is dropped when the walk
+          // leaves its subtree.
           for (int64_t sn = root; sn >= first[root] && !stop; --sn) {
-            selinv_supernode(sn, z->get(), buf);
+            while (!live.empty() && first[live.back().first] > sn) live.pop_back();
+            const int64_t offset = live.empty() ? 0 : live.back().second + size[live.back().first];
+            double* out = stack.get() + offset;
+            selinv_supernode(sn, block.data(), out, buf);
+            block[sn] = out;
+            take(sn, out);
+            live.emplace_back(sn, offset);
             add_done(work[sn]);
             if (on_caller) report();
           }
@@ -665,23 +674,31 @@ std::unique_ptr<HugeArray> SparseCholesky::Impl::selected_inverse(int threads, c
       },
       report);
   if (progress) progress(1.0);
-  return z;
 }
 
 std::vector<double> SparseCholesky::inverse_entries(const std::vector<std::pair<int32_t, int32_t>>& entries,
                                                     int threads, const FractionProgress& progress) const {
-  std::vector<int64_t> offsets(entries.size());
+  const Impl& m = *impl_;
+  // Each entry as (supernode, offset in that supernode's block), grouped by supernode.
+  std::vector<int64_t> offset(entries.size()), owner(entries.size()), start(m.nsuper() + 1, 0);
   for (size_t e = 0; e < entries.size(); ++e) {
-    offsets[e] = impl_->locate(entries[e].first, entries[e].second);
-    if (offsets[e] < 0)
+    const int64_t at = m.locate(entries[e].first, entries[e].second);
+    if (at < 0)
       throw Error(TW_ERR_INVALID_ARGUMENT, "inverse_entries: entry (" + std::to_string(entries[e].first) + ", " +
                                                std::to_string(entries[e].second) +
                                                ") is not in the factor's pattern (add it to extra_pattern)");
+    owner[e] = std::upper_bound(m.px(), m.px() + m.nsuper() + 1, at) - m.px() - 1;
+    offset[e] = at - m.px()[owner[e]];
+    ++start[owner[e] + 1];
   }
   std::vector<double> out(entries.size());
   if (entries.empty()) return out;
-  const std::unique_ptr<HugeArray> z = impl_->selected_inverse(resolve_threads(threads), progress);
-  for (size_t e = 0; e < entries.size(); ++e) out[e] = (*z)[offsets[e]];
+  for (int64_t sn = 0; sn < m.nsuper(); ++sn) start[sn + 1] += start[sn];
+  std::vector<int64_t> order(entries.size()), fill(start.begin(), start.end() - 1);
+  for (size_t e = 0; e < entries.size(); ++e) order[fill[owner[e]]++] = static_cast<int64_t>(e);
+  m.selected_inverse(resolve_threads(threads), progress, [&](int64_t sn, const double* z) {
+    for (int64_t k = start[sn]; k < start[sn + 1]; ++k) out[order[k]] = z[offset[order[k]]];
+  });
   return out;
 }
 
