@@ -28,12 +28,10 @@
 #include <thread>
 
 extern "C" {
-// libgomp, present when CHOLMOD was built with OpenMP (weak: absent otherwise).
-void omp_set_max_active_levels(int levels) __attribute__((weak));
-int omp_get_max_active_levels(void) __attribute__((weak));
 void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda, int* info,
              size_t uplo_len, size_t diag_len);
 void dlauum_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
 }
 
 namespace tw::fem {
@@ -106,25 +104,6 @@ void start_common(cholmod_common& c) {
   c.postorder = 1;
 }
 
-// Runs CHOLMOD's own OpenMP loops on one thread for the scope's lifetime (this thread only).
-// Debian's CHOLMOD asks for 4 OpenMP threads in its scatter loops whatever the core count; on two
-// cores, next to the BLAS threads, they mostly wait for each other (measured on a 12k-vertex
-// bottle: 1.5 s of CPU time serial against 1.9-3.9 s with them).
-class SerialOpenMp {
- public:
-  SerialOpenMp() : previous_(omp_get_max_active_levels ? omp_get_max_active_levels() : -1) {
-    if (omp_set_max_active_levels) omp_set_max_active_levels(0);
-  }
-  ~SerialOpenMp() {
-    if (omp_set_max_active_levels && previous_ >= 0) omp_set_max_active_levels(previous_);
-  }
-  SerialOpenMp(const SerialOpenMp&) = delete;
-  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
-
- private:
-  int previous_;
-};
-
 // One solve's CHOLMOD state: a thread never shares it while a solve runs.
 struct SolveWorkspace {
   cholmod_common common;
@@ -144,6 +123,23 @@ struct SolveWorkspace {
 struct SelInvBuffers {
   std::vector<double> inv_diag, y, zrr;
   std::vector<int64_t> pos;
+};
+
+// Per-thread buffers of the numeric factorization.
+struct FactorBuffers {
+  std::vector<double> update;
+  std::vector<int64_t> pos;
+};
+
+// The supernodal elimination tree, postordered (a parent after its children; the subtree of sn
+// is [first[sn], sn]), split for the threads: the top (large supernodes, few of them
+// independent) runs in order with multithreaded BLAS; below it, whole subtrees go to the threads.
+struct SupernodeTree {
+  std::vector<int64_t> parent, first;
+  std::vector<double> work;          // flops of each supernode's step
+  double total = 0;                  // of the whole tree
+  std::vector<int64_t> top;          // descending: each after its parent
+  std::vector<int64_t> subtrees;     // roots, largest subtree first
 };
 
 [[noreturn]] void throw_cholmod(const cholmod_common& c, const char* what) {
@@ -179,6 +175,20 @@ struct SparseCholesky::Impl {
 
   // Offset of entry (i, j) of the inverse (original numbering) in the layout of L, -1 if absent.
   int64_t locate(int32_t i, int32_t j) const;
+  // rows[a..r) are sorted rows below some supernode's diagonal block, rows[a] a column of
+  // ancestor anc: pos[b] becomes the place of rows[b] in anc's row list, for b in [a, r).
+  // Returns the end of the run of rows that are anc's own columns.
+  int64_t ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc, int64_t* pos) const;
+  // The supernodal elimination tree with the work of each supernode (flops(nc, r)), split for
+  // `threads` threads (SupernodeTree).
+  SupernodeTree split_tree(int threads, double (*flops)(double nc, double r)) const;
+  // Numeric factorization of a (original numbering) into factor->x, CHOLMOD's supernodal LL^T
+  // layout: independent subtrees on threads, the top of the tree with multithreaded BLAS.
+  void factorize(const LowerCsc& a, int threads);
+  // Factors supernode sn (its block of L holds A plus every descendant's update) and subtracts
+  // its update L_R L_R^T from its ancestors' blocks; locks[anc] guards a shared ancestor.
+  void factor_supernode(int64_t sn, FactorBuffers& buf, std::vector<std::mutex>* locks,
+                        const std::vector<char>& shared);
   // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
   // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.
   void check_pivots(const LowerCsc& a) const;
@@ -386,26 +396,8 @@ SparseCholesky::SparseCholesky(const LowerCsc& a, const std::vector<std::pair<in
   if (!m.factor) throw_cholmod(m.common, "symbolic analysis");
   m.symbolic_seconds = seconds_since(start);
 
-  start = Clock::now();
-  {
-    BlasThreads blas(resolve_threads(threads));
-    SerialOpenMp serial;
-    cholmod_l_factorize(&matrix, m.factor, &m.common);
-  }
-  m.numeric_seconds = seconds_since(start);
+  if (!m.factor->is_super) throw Error(TW_ERR_INTERNAL, "CHOLMOD did not return a supernodal analysis");
   const auto* perm = static_cast<const int64_t*>(m.factor->Perm);
-  if (m.common.status == CHOLMOD_NOT_POSDEF || m.factor->minor < m.factor->n) {
-    const int64_t minor = static_cast<int64_t>(m.factor->minor);
-    const int32_t equation = static_cast<int32_t>(perm[std::min<int64_t>(minor, a.n - 1)]);
-    throw NotPositiveDefinite(equation, "the matrix is not positive definite: the pivot of equation " +
-                                            std::to_string(equation) + " (step " + std::to_string(minor) + " of " +
-                                            std::to_string(a.n) + " in elimination order) is not positive");
-  }
-  if (m.common.status < 0) throw_cholmod(m.common, "numeric factorization");
-  if (!m.factor->is_super || !m.factor->is_ll)
-    throw Error(TW_ERR_INTERNAL, "CHOLMOD did not return a supernodal LL^T factor");
-  m.check_pivots(a);
-
   m.inverse_perm.resize(a.n);
   for (int64_t k = 0; k < a.n; ++k) m.inverse_perm[perm[k]] = k;
   m.super_of.resize(a.n);
@@ -415,6 +407,14 @@ SparseCholesky::SparseCholesky(const LowerCsc& a, const std::vector<std::pair<in
   for (int64_t s = 0; s < m.nsuper(); ++s)
     for (int64_t p = m.pi()[s] + 1; p < m.pi()[s + 1]; ++p)
       if (m.s()[p] <= m.s()[p - 1]) throw Error(TW_ERR_INTERNAL, "CHOLMOD supernode rows are not sorted");
+
+  // CHOLMOD allocates L's values in its layout; our factorization fills them.
+  start = Clock::now();
+  if (!cholmod_l_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, m.factor, &m.common))
+    throw_cholmod(m.common, "factor allocation");
+  m.factorize(a, resolve_threads(threads));
+  m.numeric_seconds = seconds_since(start);
+  m.check_pivots(a);
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -486,6 +486,194 @@ int64_t SparseCholesky::Impl::locate(int32_t i, int32_t j) const {
 
 bool SparseCholesky::in_pattern(int32_t i, int32_t j) const { return impl_->locate(i, j) >= 0; }
 
+SupernodeTree SparseCholesky::Impl::split_tree(int threads, double (*flops)(double nc, double r)) const {
+  const int64_t ns = nsuper();
+  SupernodeTree tree;
+  tree.parent.assign(ns, -1);
+  tree.first.resize(ns);
+  tree.work.resize(ns);
+  std::vector<double> subtree(ns, 0.0);
+  std::vector<std::vector<int64_t>> children(ns);
+  for (int64_t sn = 0; sn < ns; ++sn) {
+    const int64_t nc = super()[sn + 1] - super()[sn], nr = pi()[sn + 1] - pi()[sn];
+    tree.work[sn] = flops(static_cast<double>(nc), static_cast<double>(nr - nc));
+    if (nr > nc) tree.parent[sn] = super_of[s()[pi()[sn] + nc]];
+    tree.first[sn] = sn;
+  }
+  for (int64_t sn = 0; sn < ns; ++sn) {
+    subtree[sn] += tree.work[sn];
+    const int64_t p = tree.parent[sn];
+    if (p < 0) {
+      tree.total += subtree[sn];
+      continue;
+    }
+    subtree[p] += subtree[sn];
+    tree.first[p] = std::min(tree.first[p], tree.first[sn]);
+    children[p].push_back(sn);
+  }
+  auto smaller = [&](int64_t x, int64_t y) { return subtree[x] < subtree[y]; };
+  std::priority_queue<int64_t, std::vector<int64_t>, decltype(smaller)> heap(smaller);
+  for (int64_t sn = 0; sn < ns; ++sn)
+    if (tree.parent[sn] < 0) heap.push(sn);
+  const int nthreads = std::max(1, threads);
+  const double threshold = nthreads == 1 ? 2 * tree.total : tree.total / (8.0 * nthreads);
+  while (!heap.empty() && subtree[heap.top()] > threshold) {
+    const int64_t sn = heap.top();
+    heap.pop();
+    tree.top.push_back(sn);
+    for (int64_t child : children[sn]) heap.push(child);
+  }
+  while (!heap.empty()) {
+    tree.subtrees.push_back(heap.top());
+    heap.pop();
+  }
+  std::sort(tree.top.rbegin(), tree.top.rend());
+  return tree;
+}
+
+int64_t SparseCholesky::Impl::ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc,
+                                                 int64_t* pos) const {
+  const int64_t a1k = super()[anc], a2k = super()[anc + 1];
+  const int64_t anr = pi()[anc + 1] - pi()[anc];
+  const int64_t* arows = s() + pi()[anc];
+  int64_t a1 = a;
+  while (a1 < r && rows[a1] < a2k) {
+    pos[a1] = rows[a1] - a1k;
+    ++a1;
+  }
+  for (int64_t b = a1, t = a2k - a1k; b < r; ++b) {
+    while (t < anr && arows[t] < rows[b]) ++t;
+    if (t == anr || arows[t] != rows[b])
+      throw Error(TW_ERR_INTERNAL, "supernodal factor: a row escapes its ancestor's pattern");
+    pos[b] = t;
+  }
+  return a1;
+}
+
+void SparseCholesky::Impl::factorize(const LowerCsc& a, int threads) {
+  const int64_t ns = nsuper();
+  const int nthreads = std::max(1, threads);
+  double* lx = static_cast<double*>(factor->x);
+
+  // A in elimination order, lower triangle by column (rows unsorted).
+  std::vector<int64_t> colptr(n + 1, 0);
+  for (int32_t j = 0; j < n; ++j)
+    for (int64_t k = a.colptr[j]; k < a.colptr[j + 1]; ++k)
+      ++colptr[std::min(inverse_perm[a.rowind[k]], inverse_perm[j]) + 1];
+  for (int32_t j = 0; j < n; ++j) colptr[j + 1] += colptr[j];
+  std::vector<int32_t> rowind(colptr[n]);
+  std::vector<double> values(colptr[n]);
+  {
+    std::vector<int64_t> fill(colptr.begin(), colptr.end() - 1);
+    for (int32_t j = 0; j < n; ++j)
+      for (int64_t k = a.colptr[j]; k < a.colptr[j + 1]; ++k) {
+        const int64_t p = inverse_perm[a.rowind[k]], q = inverse_perm[j];
+        const int64_t at = fill[std::min(p, q)]++;
+        rowind[at] = static_cast<int32_t>(std::max(p, q));
+        values[at] = a.values[k];
+      }
+  }
+
+  // Every block of L starts as the matching part of A (zero elsewhere); the threads take halves
+  // of L, so its pages are also first touched on both cores.
+  auto load_blocks = [&](int64_t from, int64_t to) {
+    std::vector<int32_t> local(n);
+    for (int64_t sn = from; sn < to; ++sn) {
+      const int64_t k1 = super()[sn], k2 = super()[sn + 1], nr = pi()[sn + 1] - pi()[sn];
+      double* l = lx + px()[sn];
+      std::memset(l, 0, sizeof(double) * (k2 - k1) * nr);
+      for (int64_t t = 0; t < nr; ++t) local[s()[pi()[sn] + t]] = static_cast<int32_t>(t);
+      for (int64_t k = k1; k < k2; ++k)
+        for (int64_t e = colptr[k]; e < colptr[k + 1]; ++e) l[(k - k1) * nr + local[rowind[e]]] += values[e];
+    }
+  };
+  if (nthreads == 1) {
+    load_blocks(0, ns);
+  } else {
+    int64_t half = 0;
+    while (half < ns && px()[half] < px()[ns] / 2) ++half;
+    run_on_threads(
+        2, [&](bool on_caller, const std::atomic<bool>&) { on_caller ? load_blocks(0, half) : load_blocks(half, ns); },
+        [] {});
+  }
+
+  const SupernodeTree tree =
+      split_tree(threads, [](double nc, double r) { return nc * nc * nc / 3 + r * nc * nc + r * r * nc + 1; });
+  std::vector<char> shared(ns, 0);  // top supernodes: updated by several threads
+  for (int64_t sn : tree.top) shared[sn] = 1;
+  std::vector<std::mutex> locks(ns);
+  {
+    BlasThreads blas(1);
+    std::atomic<size_t> next{0};
+    run_on_threads(
+        std::min<int>(nthreads, static_cast<int>(tree.subtrees.size())),
+        [&](bool, const std::atomic<bool>& stop) {
+          FactorBuffers buf;
+          for (size_t t = next++; t < tree.subtrees.size() && !stop; t = next++) {
+            const int64_t root = tree.subtrees[t];
+            for (int64_t sn = tree.first[root]; sn <= root && !stop; ++sn) factor_supernode(sn, buf, &locks, shared);
+          }
+        },
+        [] {});
+  }
+  BlasThreads blas(nthreads);
+  FactorBuffers buf;
+  for (auto it = tree.top.rbegin(); it != tree.top.rend(); ++it) factor_supernode(*it, buf, nullptr, shared);
+  factor->minor = factor->n;
+}
+
+void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std::vector<std::mutex>* locks,
+                                            const std::vector<char>& shared) {
+  const int64_t k1 = super()[sn], k2 = super()[sn + 1];
+  const int64_t nc = k2 - k1, nr = pi()[sn + 1] - pi()[sn], r = nr - nc;
+  double* l = static_cast<double*>(factor->x) + px()[sn];
+  const int inc = static_cast<int>(nc), ldl = static_cast<int>(nr);
+  int info = 0;
+  dpotrf_("L", &inc, l, &ldl, &info, 1);
+  if (info != 0) {
+    const int64_t step = k1 + info - 1;
+    const int32_t equation = static_cast<int32_t>(static_cast<const int64_t*>(factor->Perm)[step]);
+    throw NotPositiveDefinite(equation, "the matrix is not positive definite: the pivot of equation " +
+                                            std::to_string(equation) + " (step " + std::to_string(step) + " of " +
+                                            std::to_string(n) + " in elimination order) is not positive");
+  }
+  if (r == 0) return;
+  double* below = l + nc;
+  cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, l,
+              ldl, below, ldl);
+
+  // The update L_R L_R^T, by runs of rows that are one ancestor's columns, in panels of columns:
+  // each panel is formed (syrk on its square, gemm below) and subtracted at once.
+  const int64_t* rows = s() + pi()[sn] + nc;
+  buf.pos.resize(r);
+  int64_t* pos = buf.pos.data();
+  constexpr int64_t kPanel = 256;
+  for (int64_t a = 0; a < r;) {
+    const int64_t anc = super_of[rows[a]];
+    const int64_t a1 = ancestor_positions(rows, a, r, anc, pos);
+    const int64_t anr = pi()[anc + 1] - pi()[anc];
+    double* target = static_cast<double*>(factor->x) + px()[anc];
+    for (int64_t c0 = a; c0 < a1; c0 += kPanel) {
+      const int64_t w = std::min(kPanel, a1 - c0), h = r - c0;
+      buf.update.resize(w * h);
+      double* u = buf.update.data();
+      cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, static_cast<int>(w), inc, 1.0, below + c0, ldl, 0.0, u,
+                  static_cast<int>(h));
+      if (h > w)
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h - w), static_cast<int>(w), inc, 1.0,
+                    below + c0 + w, ldl, below + c0, ldl, 0.0, u + w, static_cast<int>(h));
+      std::unique_lock<std::mutex> lock;
+      if (locks && shared[anc]) lock = std::unique_lock<std::mutex>((*locks)[anc]);
+      for (int64_t c = c0; c < c0 + w; ++c) {
+        double* column = target + (rows[c] - super()[anc]) * anr;
+        const double* uc = u + (c - c0) * h - c0;  // uc[b] = update (rows[b], rows[c])
+        for (int64_t b = c; b < r; ++b) column[pos[b]] -= uc[b];
+      }
+    }
+    a = a1;
+  }
+}
+
 void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* block, double* zs,
                                             SelInvBuffers& buf) const {
   const Impl& m = *this;
@@ -518,20 +706,8 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
     int64_t* pos = buf.pos.data();
     for (int64_t a = 0; a < r;) {
       const int64_t anc = m.super_of[rows[a]];
-      const int64_t a1k = m.super()[anc], a2k = m.super()[anc + 1];
-      const int64_t anr = m.pi()[anc + 1] - m.pi()[anc], anc_nc = a2k - a1k;
-      const int64_t* arows = m.s() + m.pi()[anc];
-      int64_t a1 = a;
-      while (a1 < r && rows[a1] < a2k) {
-        pos[a1] = rows[a1] - a1k;
-        ++a1;
-      }
-      for (int64_t b = a1, t = anc_nc; b < r; ++b) {
-        while (t < anr && arows[t] < rows[b]) ++t;
-        if (t == anr || arows[t] != rows[b])
-          throw Error(TW_ERR_INTERNAL, "selected inversion: a row of the factor escapes its ancestor's pattern");
-        pos[b] = t;
-      }
+      const int64_t a1k = m.super()[anc], anr = m.pi()[anc + 1] - m.pi()[anc];
+      const int64_t a1 = m.ancestor_positions(rows, a, r, anc, pos);
       for (int64_t c = a; c < a1; ++c) {
         const double* zc = block[anc] + (rows[c] - a1k) * anr;
         double* out = zrr + c * r;
@@ -563,57 +739,21 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
 void SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress,
                                             const std::function<void(int64_t, const double*)>& take) const {
   const int64_t ns = nsuper();
-
-  // Supernodal elimination tree (postordered: a parent comes after its children, and the subtree
-  // of sn is the range [first[sn], sn]), the work of each supernode (flops of its step) and of
-  // each subtree, and the stack a subtree needs (its largest root path of blocks).
-  std::vector<int64_t> parent(ns, -1), first(ns), size(ns), stack_need(ns, 0);
-  std::vector<double> work(ns), subtree(ns);
-  std::vector<std::vector<int64_t>> children(ns);
-  for (int64_t sn = 0; sn < ns; ++sn) {
-    const int64_t nc = super()[sn + 1] - super()[sn], nr = pi()[sn + 1] - pi()[sn];
-    const double c = static_cast<double>(nc), r = static_cast<double>(nr - nc);
-    size[sn] = nc * nr;
-    work[sn] = 2 * c * c * c / 3 + 2 * r * c * c + 2 * r * r * c + r * r + 1;
-    if (nr > nc) parent[sn] = super_of[s()[pi()[sn] + nc]];
-    first[sn] = sn;
-  }
-  for (int64_t sn = 0; sn < ns; ++sn) {
-    subtree[sn] += work[sn];
-    stack_need[sn] += size[sn];  // under the largest of its children's paths
-    if (parent[sn] >= 0) {
-      subtree[parent[sn]] += subtree[sn];
-      stack_need[parent[sn]] = std::max(stack_need[parent[sn]], stack_need[sn]);
-      first[parent[sn]] = std::min(first[parent[sn]], first[sn]);
-      children[parent[sn]].push_back(sn);
-    }
-  }
-  double total = 0;
-  for (int64_t sn = 0; sn < ns; ++sn)
-    if (parent[sn] < 0) total += subtree[sn];
-
-  // Split the tree: the top (large supernodes, few of them independent) runs in order with
-  // multithreaded BLAS; below it, whole subtrees go to the threads, largest first.
+  const SupernodeTree tree = split_tree(threads, [](double nc, double r) {
+    return 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1;
+  });
+  const std::vector<int64_t>&parent = tree.parent, &first = tree.first, &top = tree.top, &subtrees = tree.subtrees;
+  const std::vector<double>& work = tree.work;
+  const double total = tree.total;
   const int nthreads = std::max(1, threads);
-  std::vector<int64_t> top, subtrees;
-  {
-    auto smaller = [&](int64_t x, int64_t y) { return subtree[x] < subtree[y]; };
-    std::priority_queue<int64_t, std::vector<int64_t>, decltype(smaller)> heap(smaller);
-    for (int64_t sn = 0; sn < ns; ++sn)
-      if (parent[sn] < 0) heap.push(sn);
-    const double threshold = nthreads == 1 ? 2 * total : total / (8.0 * nthreads);
-    while (!heap.empty() && subtree[heap.top()] > threshold) {
-      const int64_t sn = heap.top();
-      heap.pop();
-      top.push_back(sn);
-      for (int64_t child : children[sn]) heap.push(child);
-    }
-    while (!heap.empty()) {
-      subtrees.push_back(heap.top());
-      heap.pop();
-    }
+
+  // The stack a subtree needs: its largest root path of blocks.
+  std::vector<int64_t> size(ns), stack_need(ns, 0);
+  for (int64_t sn = 0; sn < ns; ++sn) {
+    size[sn] = (super()[sn + 1] - super()[sn]) * (pi()[sn + 1] - pi()[sn]);
+    stack_need[sn] += size[sn];  // under the largest of its children's paths
+    if (parent[sn] >= 0) stack_need[parent[sn]] = std::max(stack_need[parent[sn]], stack_need[sn]);
   }
-  std::sort(top.rbegin(), top.rend());  // descending: each after its parent
 
   std::atomic<uint64_t> done_units{0};  // work done, in units of total / 2^40
   const double unit = total / double(1ull << 40);
