@@ -122,13 +122,20 @@ struct SolveWorkspace {
 // Per-thread dense buffers of the selected inversion.
 struct SelInvBuffers {
   std::vector<double> inv_diag, y, zrr;
-  std::vector<int64_t> pos;
+  std::vector<int64_t> pos, ends;
+};
+
+// Rows [begin, end) below a supernode's diagonal block that are columns of one ancestor; the
+// places of rows b >= begin in that ancestor's row list are at pos[offset + b].
+struct UpdateRun {
+  int64_t begin, end, ancestor, offset;
 };
 
 // Per-thread buffers of the numeric factorization.
 struct FactorBuffers {
-  std::vector<double> update;
-  std::vector<int64_t> pos;
+  std::vector<double> update, inverse;
+  std::vector<UpdateRun> runs;
+  std::vector<int64_t> pos, ends;
 };
 
 // The supernodal elimination tree, postordered (a parent after its children; the subtree of sn
@@ -176,9 +183,11 @@ struct SparseCholesky::Impl {
   // Offset of entry (i, j) of the inverse (original numbering) in the layout of L, -1 if absent.
   int64_t locate(int32_t i, int32_t j) const;
   // rows[a..r) are sorted rows below some supernode's diagonal block, rows[a] a column of
-  // ancestor anc: pos[b] becomes the place of rows[b] in anc's row list, for b in [a, r).
-  // Returns the end of the run of rows that are anc's own columns.
-  int64_t ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc, int64_t* pos) const;
+  // ancestor anc: pos[b] becomes the place of rows[b] in anc's row list, for b in [a, r), and
+  // ends[b] the end of the stretch of b where those places are consecutive (so a scatter or
+  // gather moves contiguous pieces). Returns the end of the run of rows that are anc's columns.
+  int64_t ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc, int64_t* pos,
+                             int64_t* ends) const;
   // The supernodal elimination tree with the work of each supernode (flops(nc, r)), split for
   // `threads` threads (SupernodeTree).
   SupernodeTree split_tree(int threads, double (*flops)(double nc, double r)) const;
@@ -532,7 +541,7 @@ SupernodeTree SparseCholesky::Impl::split_tree(int threads, double (*flops)(doub
 }
 
 int64_t SparseCholesky::Impl::ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc,
-                                                 int64_t* pos) const {
+                                                 int64_t* pos, int64_t* ends) const {
   const int64_t a1k = super()[anc], a2k = super()[anc + 1];
   const int64_t anr = pi()[anc + 1] - pi()[anc];
   const int64_t* arows = s() + pi()[anc];
@@ -547,6 +556,7 @@ int64_t SparseCholesky::Impl::ancestor_positions(const int64_t* rows, int64_t a,
       throw Error(TW_ERR_INTERNAL, "supernodal factor: a row escapes its ancestor's pattern");
     pos[b] = t;
   }
+  for (int64_t b = r - 1; b >= a; --b) ends[b] = b + 1 < r && pos[b + 1] == pos[b] + 1 ? ends[b + 1] : b + 1;
   return a1;
 }
 
@@ -638,39 +648,70 @@ void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std:
                                             std::to_string(n) + " in elimination order) is not positive");
   }
   if (r == 0) return;
+  // L_RJ = A_RJ L_JJ^-T. Below wide blocks as a product with the inverse W = L_JJ^-1: OpenBLAS's
+  // trmm runs 2-3x faster than its trsm at these shapes (measured at 2000 x 64 and 2000 x 256),
+  // and W costs a sixth of the product or less.
   double* below = l + nc;
-  cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, l,
-              ldl, below, ldl);
+  if (r >= 2 * nc) {
+    buf.inverse.resize(nc * nc);
+    double* w = buf.inverse.data();
+    for (int64_t c = 0; c < nc; ++c) std::memcpy(w + c * nc + c, l + c * nr + c, sizeof(double) * (nc - c));
+    dtrtri_("L", "N", &inc, w, &inc, &info, 1, 1);
+    if (info != 0) throw Error(TW_ERR_INTERNAL, "factorization: singular diagonal block after a positive pivot");
+    cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, w,
+                inc, below, ldl);
+  } else {
+    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, l,
+                ldl, below, ldl);
+  }
 
-  // The update L_R L_R^T, by runs of rows that are one ancestor's columns, in panels of columns:
-  // each panel is formed (syrk on its square, gemm below) and subtracted at once.
+  // The update L_R L_R^T goes to the ancestors by runs of rows (a run: the rows that are one
+  // ancestor's columns; a column of the update lands in that ancestor's block). First the place
+  // of every row in each run's ancestor, then the update in panels of columns across the runs
+  // (syrk on the panel's square, gemm below: large products even where runs are short), each
+  // subtracted at once.
   const int64_t* rows = s() + pi()[sn] + nc;
-  buf.pos.resize(r);
-  int64_t* pos = buf.pos.data();
-  constexpr int64_t kPanel = 256;
+  buf.runs.clear();
+  buf.pos.clear();
+  buf.ends.clear();
   for (int64_t a = 0; a < r;) {
-    const int64_t anc = super_of[rows[a]];
-    const int64_t a1 = ancestor_positions(rows, a, r, anc, pos);
-    const int64_t anr = pi()[anc + 1] - pi()[anc];
-    double* target = static_cast<double*>(factor->x) + px()[anc];
-    for (int64_t c0 = a; c0 < a1; c0 += kPanel) {
-      const int64_t w = std::min(kPanel, a1 - c0), h = r - c0;
-      buf.update.resize(w * h);
-      double* u = buf.update.data();
-      cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, static_cast<int>(w), inc, 1.0, below + c0, ldl, 0.0, u,
-                  static_cast<int>(h));
-      if (h > w)
-        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h - w), static_cast<int>(w), inc, 1.0,
-                    below + c0 + w, ldl, below + c0, ldl, 0.0, u + w, static_cast<int>(h));
+    const int64_t anc = super_of[rows[a]], offset = static_cast<int64_t>(buf.pos.size()) - a;
+    buf.pos.resize(buf.pos.size() + (r - a));
+    buf.ends.resize(buf.pos.size());
+    const int64_t a1 = ancestor_positions(rows, a, r, anc, buf.pos.data() + offset, buf.ends.data() + offset);
+    buf.runs.push_back({a, a1, anc, offset});
+    a = a1;
+  }
+  constexpr int64_t kPanel = 256;
+  size_t run = 0;
+  for (int64_t c0 = 0; c0 < r; c0 += kPanel) {
+    const int64_t w = std::min(kPanel, r - c0), h = r - c0;
+    buf.update.resize(w * h);
+    double* u = buf.update.data();
+    cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, static_cast<int>(w), inc, 1.0, below + c0, ldl, 0.0, u,
+                static_cast<int>(h));
+    if (h > w)
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h - w), static_cast<int>(w), inc, 1.0,
+                  below + c0 + w, ldl, below + c0, ldl, 0.0, u + w, static_cast<int>(h));
+    for (int64_t c = c0; c < c0 + w;) {
+      while (buf.runs[run].end <= c) ++run;
+      const UpdateRun& k = buf.runs[run];
+      const int64_t anr = pi()[k.ancestor + 1] - pi()[k.ancestor], stop = std::min(k.end, c0 + w);
+      const int64_t* pos = buf.pos.data() + k.offset;  // pos[b], ends[b] for b >= k.begin
+      const int64_t* ends = buf.ends.data() + k.offset;
+      double* target = static_cast<double*>(factor->x) + px()[k.ancestor];
       std::unique_lock<std::mutex> lock;
-      if (locks && shared[anc]) lock = std::unique_lock<std::mutex>((*locks)[anc]);
-      for (int64_t c = c0; c < c0 + w; ++c) {
-        double* column = target + (rows[c] - super()[anc]) * anr;
+      if (locks && shared[k.ancestor]) lock = std::unique_lock<std::mutex>((*locks)[k.ancestor]);
+      for (; c < stop; ++c) {
+        double* column = target + (rows[c] - super()[k.ancestor]) * anr;
         const double* uc = u + (c - c0) * h - c0;  // uc[b] = update (rows[b], rows[c])
-        for (int64_t b = c; b < r; ++b) column[pos[b]] -= uc[b];
+        for (int64_t b = c; b < r; b = ends[b]) {
+          double* __restrict t = column + pos[b];
+          const double* __restrict v = uc + b;
+          for (int64_t e = 0, len = ends[b] - b; e < len; ++e) t[e] -= v[e];
+        }
       }
     }
-    a = a1;
   }
 }
 
@@ -692,26 +733,27 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
   if (info != 0) throw Error(TW_ERR_INTERNAL, "selected inversion: singular diagonal block of the factor");
 
   if (r > 0) {
-    // Y = L_RJ L_JJ^-1.
+    // Y = L_RJ L_JJ^-1 = L_RJ W.
     buf.y.resize(r * nc);
     double* y = buf.y.data();
     for (int64_t c = 0; c < nc; ++c) std::memcpy(y + c * r, l + c * nr + nc, sizeof(double) * r);
-    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0,
-                l, static_cast<int>(nr), y, static_cast<int>(r));
+    cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0,
+                w, inc, y, static_cast<int>(r));  // with W: OpenBLAS's trmm runs 2-3x faster than its trsm
 
     // Gather the lower triangle of Z_RR from the ancestors, one run of rows per ancestor supernode.
     buf.zrr.resize(r * r);
     buf.pos.resize(r);
+    buf.ends.resize(r);
     double* zrr = buf.zrr.data();
-    int64_t* pos = buf.pos.data();
+    int64_t *pos = buf.pos.data(), *ends = buf.ends.data();
     for (int64_t a = 0; a < r;) {
       const int64_t anc = m.super_of[rows[a]];
       const int64_t a1k = m.super()[anc], anr = m.pi()[anc + 1] - m.pi()[anc];
-      const int64_t a1 = m.ancestor_positions(rows, a, r, anc, pos);
+      const int64_t a1 = m.ancestor_positions(rows, a, r, anc, pos, ends);
       for (int64_t c = a; c < a1; ++c) {
         const double* zc = block[anc] + (rows[c] - a1k) * anr;
         double* out = zrr + c * r;
-        for (int64_t b = c; b < r; ++b) out[b] = zc[pos[b]];
+        for (int64_t b = c; b < r; b = ends[b]) std::memcpy(out + b, zc + pos[b], sizeof(double) * (ends[b] - b));
       }
       a = a1;
     }
