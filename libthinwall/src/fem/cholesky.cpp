@@ -1,4 +1,14 @@
-// CHOLMOD supernodal Cholesky, thread-safe multi-RHS solves, and supernodal selected inversion.
+// Supernodal Cholesky on CHOLMOD's analysis, thread-safe multi-RHS solves (CHOLMOD's), and
+// supernodal selected inversion.
+//
+// Numeric factorization (ours, in CHOLMOD's supernodal LL^T layout, so CHOLMOD solves with it):
+// right-looking by supernodes. Each block of L starts as its part of A; a supernode, once every
+// descendant has updated it, factors its diagonal block (potrf), forms L_RJ, and subtracts
+// L_RJ L_RJ^T from its ancestors' blocks. Disjoint subtrees run on different threads (a lock per
+// top supernode guards the blocks several of them update), then the top of the tree runs in
+// order with multithreaded BLAS. CHOLMOD's own numeric factorization gained 1.15x from the
+// second core here (its parallelism is only inside BLAS calls): 9.3 s against 6.0-6.5 s for this
+// one on a 50k-vertex bottle.
 //
 // Selected inversion (Takahashi recurrences): with P A P^T = L L^T and Z = (L L^T)^-1, for each
 // supernode J (columns J, rows R below its diagonal block), from the last supernode to the first:

@@ -1,4 +1,5 @@
-// Sparse Cholesky factorization of an SPD matrix (CHOLMOD supernodal, METIS ordering) with
+// Sparse Cholesky factorization of an SPD matrix (CHOLMOD's supernodal analysis with METIS
+// ordering, our tree-parallel numeric factorization in CHOLMOD's layout) with
 // multi-right-hand-side solves and selected inversion on the factor.
 #pragma once
 #include <atomic>
