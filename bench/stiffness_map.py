@@ -9,6 +9,9 @@ after the selected-inversion map, before the reference path runs. The reference 
 multi-RHS solves, 32 right-hand sides per block, both cores) runs in full when it fits in
 --reference-budget seconds; otherwise it is cancelled through the progress callback after the
 budget and its total time is extrapolated from the fraction of blocks done (marked "~").
+--repeat N runs each size N times (each in a fresh process, the reference path in the first
+only) and prints the run with the median model+map time, with the spread of all N: the shared
+host moves the 50k time by about a second from run to run.
 """
 from __future__ import annotations
 
@@ -44,6 +47,12 @@ def measure(vertices: int, budget: float) -> dict:
     rss = peak_rss_bytes()
     info = model.info
 
+    measured = {"vertices": mesh.vertex_count, "dofs": info["dofs"], "model_seconds": model_seconds,
+                "assembly": info["assembly_seconds"], "symbolic": info["symbolic_seconds"],
+                "numeric": info["numeric_seconds"], "map": map_seconds, "nnz_factor": info["nnz_factor"],
+                "peak_rss": rss}
+    if budget <= 0:
+        return measured
     done = {"fraction": 0.0}
     start = time.perf_counter()
 
@@ -62,12 +71,8 @@ def measure(vertices: int, budget: float) -> dict:
     except CancelledError:
         blocked_seconds, sampled = (time.perf_counter() - start) / done["fraction"], True
         worst = None
-    return {"vertices": mesh.vertex_count, "dofs": info["dofs"], "model_seconds": model_seconds,
-            "assembly": info["assembly_seconds"], "symbolic": info["symbolic_seconds"],
-            "numeric": info["numeric_seconds"], "map": map_seconds, "nnz_factor": info["nnz_factor"],
-            "peak_rss": rss, "blocked": blocked_seconds, "blocked_sampled": sampled,
-            "blocked_fraction_timed": done["fraction"] if sampled else 1.0,
-            "agreement": worst}
+    return {**measured, "blocked": blocked_seconds, "blocked_sampled": sampled,
+            "blocked_fraction_timed": done["fraction"] if sampled else 1.0, "agreement": worst}
 
 
 def main() -> int:
@@ -75,17 +80,29 @@ def main() -> int:
     parser.add_argument("--sizes", type=int, nargs="+", default=[2000, 12000, 50000])
     parser.add_argument("--reference-budget", type=float, default=60.0,
                         help="seconds of blocked solves per size before extrapolating (default 60)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="runs per size; the median one is printed, with the spread (default 1)")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         print(json.dumps(measure(args.child, args.reference_budget)))
         return 0
 
-    rows = []
+    if args.repeat < 1:
+        parser.error("--repeat must be at least 1")
+    rows, spreads = [], []
     for n in args.sizes:
-        out = subprocess.run([sys.executable, __file__, "--child", str(n), "--reference-budget",
-                              str(args.reference_budget)], check=True, capture_output=True, text=True)
-        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+        runs = []
+        for k in range(args.repeat):
+            budget = args.reference_budget if k == 0 else 0.0
+            out = subprocess.run([sys.executable, __file__, "--child", str(n), "--reference-budget",
+                                  str(budget)], check=True, capture_output=True, text=True)
+            runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+        totals = sorted(r["model_seconds"] + r["map"] for r in runs)
+        median = sorted(runs, key=lambda r: r["model_seconds"] + r["map"])[len(runs) // 2]
+        reference = {key: runs[0][key] for key in runs[0] if key.startswith(("blocked", "agreement"))}
+        rows.append({**median, **reference})
+        spreads.append(totals)
         print(f"measured {rows[-1]['vertices']} vertices", file=sys.stderr, flush=True)
 
     print("| vertices | dofs | assembly s | symbolic s | numeric s | map s | model+map s | nnz(L) "
@@ -97,6 +114,10 @@ def main() -> int:
               f"{r['numeric']:.2f} | {r['map']:.2f} | {r['model_seconds'] + r['map']:.2f} | "
               f"{r['nnz_factor'] / 1e6:.1f}M | {r['peak_rss'] / 2**30:.2f} | {blocked} | "
               f"{r['blocked'] / r['map']:.0f}x |")
+    if args.repeat > 1:
+        for r, totals in zip(rows, spreads):
+            print(f"{r['vertices']} vertices: model+map over {len(totals)} runs: min {totals[0]:.2f} s, "
+                  f"median {totals[len(totals) // 2]:.2f} s, max {totals[-1]:.2f} s.")
     for r in rows:
         if r["blocked_sampled"]:
             print(f"{r['vertices']} vertices: blocked solves timed on "
