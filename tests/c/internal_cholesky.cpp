@@ -175,6 +175,24 @@ TEST(Cholesky, SelectedInversionAgreesWithSolvesOnLargerShellPattern) {
   }
 }
 
+TEST(Cholesky, TreeParallelFactorizationMatchesTheSerialOne) {
+  // 11520 equations: on two threads the tree splits into subtrees and a top that several
+  // subtrees update (the locked path); one thread factors it all in one pass.
+  std::mt19937 rng(13);
+  Pairs pairs;
+  const Eigen::SparseMatrix<double> a = shell_like(48, 40, rng, &pairs);
+  const SparseCholesky serial(lower_of(a), pairs, 1), parallel(lower_of(a), pairs, 2);
+  const int n = serial.size(), k = 5;
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, k);
+  Eigen::MatrixXd x1(n, k), x2(n, k);
+  serial.solve(b.data(), k, x1.data());
+  parallel.solve(b.data(), k, x2.data());
+  EXPECT_LT((a * x1 - b).norm() / b.norm(), 1e-12);
+  EXPECT_LT((a * x2 - b).norm() / b.norm(), 1e-12);
+  EXPECT_LT((x2 - x1).norm() / x1.norm(), 1e-12);
+  EXPECT_EQ(serial.factor_nonzeros(), parallel.factor_nonzeros());
+}
+
 TEST(Cholesky, MultiRightHandSideSolveIsAccurateAndThreadSafe) {
   std::mt19937 rng(5);
   const Eigen::SparseMatrix<double> a = shell_like(30, 20, rng, nullptr);
