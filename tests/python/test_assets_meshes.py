@@ -8,7 +8,7 @@ import pytest
 import thinwall
 from thinwall import Mesh
 
-ASSETS = Path(__file__).resolve().parents[2].parent / "shared" / "assets"
+ASSETS = (Path(__file__).resolve().parents[2].parent / "shared" / "assets").resolve()  # ../shared may be a link
 pytestmark = pytest.mark.skipif(not (ASSETS / "MANIFEST.md").is_file(),
                                 reason=f"{ASSETS} is absent (third-party assets are not shipped)")
 
