@@ -774,7 +774,8 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
   }
 
   // Z_JJ = W^T W - Y^T Z_RJ. The product is symmetric: only its lower triangle is formed, by
-  // column panels (half the flops of one full dgemm), then mirrored (z starts uninitialised).
+  // column panels (half the flops of one full dgemm). The upper triangle stays unset: the
+  // descendants' gathers and the entries taken out read the lower triangle only.
   dlauum_("L", &inc, w, &inc, &info, 1);
   for (int64_t c = 0; c < nc; ++c) std::memcpy(zs + c * nr + c, w + c * nc + c, sizeof(double) * (nc - c));
   constexpr int64_t kPanel = 128;
@@ -784,8 +785,6 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
                 static_cast<int>(r), -1.0, buf.y.data() + j0 * r, static_cast<int>(r), zs + nc + j0 * nr,
                 static_cast<int>(nr), 1.0, zs + j0 * nr + j0, static_cast<int>(nr));
   }
-  for (int64_t c = 0; c < nc; ++c)
-    for (int64_t r2 = c + 1; r2 < nc; ++r2) zs[r2 * nr + c] = zs[c * nr + r2];
 }
 
 void SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress,
