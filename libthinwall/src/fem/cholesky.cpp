@@ -7,7 +7,7 @@
 // L_RJ L_RJ^T from its ancestors' blocks. Disjoint subtrees run on different threads (a lock per
 // top supernode guards the blocks several of them update), then the top of the tree runs in
 // order with multithreaded BLAS. CHOLMOD's own numeric factorization gained 1.15x from the
-// second core here (its parallelism is only inside BLAS calls): 9.3 s against 6.0-6.5 s for this
+// second core here (its parallelism is only inside BLAS calls): 9.3 s against 6.0-7.0 s for this
 // one on a 50k-vertex bottle.
 //
 // Selected inversion (Takahashi recurrences): with P A P^T = L L^T and Z = (L L^T)^-1, for each
