@@ -7,7 +7,9 @@
 APT_PACKAGES := g++ cmake ninja-build pkg-config git python3 python3-venv python3-dev \
   libgtest-dev libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev libassimp-dev \
   libsuitesparse-dev libopenblas-dev libnanoflann-dev libembree-dev libtbb-dev libcgal-dev \
-  python3-numpy python3-matplotlib python3-pytest python3-setuptools python3-wheel
+  nlohmann-json3-dev libqhull-dev ccache clang-14 libclang-rt-14-dev \
+  python3-numpy python3-matplotlib python3-pytest python3-setuptools python3-wheel \
+  python3-scipy python3-h5py python3-yaml python3-tqdm python3-distributed
 PYTHON_FOR_VENV ?= /usr/bin/python3
 VENV := .venv
 BUILD := build
