@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import errors
 
-HEADER_VERSION = (0, 1, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
+HEADER_VERSION = (0, 2, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
 
 c_double_p = POINTER(c_double)
 c_int32_p = POINTER(c_int32)
@@ -52,12 +52,26 @@ class AntipodeOptions(ctypes.Structure):
                 ("min_distance", c_double), ("max_angle_deg", c_double)]
 
 
+class WallOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("max_wall", c_double), ("max_angle_deg", c_double),
+                ("escape_rays", c_int32), ("min_wall_share", c_double), ("target_edge", c_double),
+                ("remesh_iterations", c_int32)]
+
+
+class WallReport(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("solid_walled", c_int32), ("count", c_int32 * 5),
+                ("share", c_double * 5), ("wall_share", c_double), ("median_wall", c_double),
+                ("p10_wall", c_double), ("p90_wall", c_double), ("summary", c_char * 160),
+                ("warning", c_char * 480)]
+
+
 class ModelOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("material", c_char_p),
                 ("youngs_modulus", c_double), ("poisson_ratio", c_double),
                 ("thickness", c_double), ("thickness_field", c_double_p), ("fixture", c_int),
                 ("up", c_double * 3), ("base_tolerance", c_double),
-                ("antipodes", AntipodeOptions), ("threads", c_int)]
+                ("antipodes", AntipodeOptions), ("threads", c_int), ("surface", c_int),
+                ("walls", WallOptions), ("measured_thickness", c_int)]
 
 
 class ModelInfo(ctypes.Structure):
@@ -66,7 +80,9 @@ class ModelInfo(ctypes.Structure):
                 ("nnz_factor", c_int64), ("assembly_seconds", c_double),
                 ("symbolic_seconds", c_double), ("numeric_seconds", c_double),
                 ("youngs_modulus", c_double), ("poisson_ratio", c_double),
-                ("min_thickness", c_double), ("max_thickness", c_double)]
+                ("min_thickness", c_double), ("max_thickness", c_double),
+                ("surface", c_int32), ("inner_vertices", c_int32), ("wall_median", c_double),
+                ("wall_share", c_double), ("self_pinch_share", c_double)]
 
 
 class StiffnessOptions(ctypes.Structure):
@@ -185,6 +201,16 @@ _FUNCTIONS = [
     # ---- materials and model
     ("tw_material_preset", [c_char_p, c_double_p, c_double_p, c_double_p], _STATUS),
     ("tw_material_names", [], c_char_p),
+    # ---- solid walls and mid-surfaces (issue 15)
+    ("tw_wall_options_default", [POINTER(WallOptions)], None),
+    ("tw_mesh_walls", [c_void_p, POINTER(WallOptions), c_double_p, c_int32_p, POINTER(WallReport)],
+     _STATUS),
+    ("tw_mesh_midsurface", [c_void_p, POINTER(WallOptions), POINTER(c_void_p)], _STATUS),
+    ("tw_midsurface_release", [c_void_p], None),
+    ("tw_midsurface_mesh", [c_void_p, POINTER(c_void_p)], _STATUS),
+    ("tw_midsurface_thickness", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_midsurface_map", [c_void_p, POINTER(c_int32_p), POINTER(c_double_p), POINTER(c_double_p),
+                           POINTER(c_int32_p)], _STATUS),
     ("tw_model_options_default", [POINTER(ModelOptions)], None),
     ("tw_model_create", [c_void_p, POINTER(ModelOptions), PROGRESS_FN, c_void_p,
                          POINTER(c_void_p)], _STATUS),

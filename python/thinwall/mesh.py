@@ -228,6 +228,8 @@ class Mesh:
             elif name in ("watertight", "remeshed"):
                 value = bool(value)
             result[name] = value
+        walls = self.walls()
+        result["walls"] = walls.summary + (f"; warning: {walls.warning}" if walls.warning else "")
         return result
 
     @property
@@ -262,6 +264,23 @@ class Mesh:
         for array in (partner, point, distance, rule):
             array.flags.writeable = False
         return Antipodes(partner, point, distance, rule)
+
+    def walls(self, max_wall=None, **settings):
+        """Wall analysis (a :class:`thinwall.walls.Walls`): per-vertex measured wall and class
+        (outer, inner, lip, single, solid); max_wall (default 6 mm) bounds the wall searched.
+        The default analysis is computed once per mesh."""
+        from . import walls
+        if max_wall is None and not settings:
+            if getattr(self, "_walls", None) is None:
+                self._walls = walls.analyse(self)
+            return self._walls
+        return walls.analyse(self, max_wall=max_wall, **settings)
+
+    def midsurface(self, max_wall=None, target_edge=None, **settings):
+        """The mid-surface of a solid-walled mesh (a :class:`thinwall.walls.MidSurface`), remeshed
+        to target_edge (default: this mesh's mean edge); MeshError on a single surface."""
+        from .walls import MidSurface
+        return MidSurface(self, max_wall=max_wall, target_edge=target_edge, **settings)
 
     def neighbours(self, radius) -> Neighbours:
         """Vertices within radius (metres, or a string like '1cm') of every vertex."""

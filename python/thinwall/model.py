@@ -6,6 +6,7 @@ s(x) for every vertex from it. Numbers accept SI unit strings ('0.35mm', '2.7GPa
 """
 from __future__ import annotations
 
+import warnings
 from ctypes import byref, c_double, c_void_p
 
 import numpy as np
@@ -19,6 +20,10 @@ from .units import parse_quantity
 __all__ = ["Model", "materials"]
 
 _FIXTURES = {"base": 0, "free": 1}
+_SURFACES = {"auto": 0, "as_is": 1, "midsurface": 2}
+_SURFACE_NAMES = {1: "as_is", 2: "midsurface"}
+# An as-is model whose pairs lie within the wall on more than this share warns (never silent).
+SELF_PINCH_WARNING_SHARE = 0.1
 _INFO_FIELDS = tuple(name for name, _ in _abi.ModelInfo._fields_ if name != "struct_size")
 
 
@@ -49,10 +54,18 @@ class Model:
     (default 1e-3 of the height) of the lowest point along ``up``, 'free' removes rigid-body
     modes by inertia relief; pinch ('auto', 'normal', 'horizontal') chooses how each vertex's
     load partner is found; progress: True for a bar on stderr, or ``f(fraction, stage)``.
+
+    surface ('auto', 'as_is', 'midsurface'; docs/model.md): a solid-walled mesh (a scanned cup:
+    two faces 2 mm apart) is modelled on the mid-surface of its wall under 'auto'; the stiffness
+    map stays on ``mesh`` (outer-face vertices carry the mid-surface point beneath them, inner
+    faces are flagged INNER), while :attr:`mesh` is then the mid-surface the model lives on.
+    thickness='measured' takes the scan's own wall as the thickness of the mid-surface model;
+    walls: settings of the wall analysis (e.g. ``{"max_wall": "6mm"}``).
     """
 
     def __init__(self, mesh, material="pet", thickness=3.5e-4, E=None, nu=None, fixture="base",
-                 up=(0.0, 0.0, 1.0), pinch="auto", base_tolerance=None, progress=False, threads=0):
+                 up=(0.0, 0.0, 1.0), pinch="auto", base_tolerance=None, progress=False, threads=0,
+                 surface="auto", walls=None):
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh must be a thinwall.Mesh, got {type(mesh).__name__}")
         o = _abi.options(_abi.ModelOptions, lib.tw_model_options_default)
@@ -67,7 +80,9 @@ class Model:
                 raise ValueError("nu overrides the preset only together with E")
             o.poisson_ratio = float(nu)
         field = None
-        if np.ndim(thickness) == 0:
+        if isinstance(thickness, str) and thickness == "measured":
+            o.measured_thickness = 1
+        elif np.ndim(thickness) == 0:
             o.thickness = _quantity(thickness, "length", "thickness")
         else:
             field = np.ascontiguousarray(thickness, dtype=np.float64)
@@ -89,6 +104,11 @@ class Model:
         if base_tolerance is not None:
             o.base_tolerance = _quantity(base_tolerance, "length", "base_tolerance")
         o.threads = int(threads)
+        if surface not in _SURFACES:
+            raise ValueError(f"surface must be one of {', '.join(_SURFACES)}, got {surface!r}")
+        o.surface = _SURFACES[surface]
+        from .walls import wall_options
+        o.walls = wall_options(**(walls or {}))
         out = c_void_p()
         with Progress(progress) as callback:
             lib.tw_model_create(mesh.handle, byref(o), callback.fn, None, byref(out))
@@ -98,6 +118,11 @@ class Model:
         borrowed = c_void_p()
         lib.tw_model_mesh(self._handle.pointer, byref(borrowed))
         self._mesh = Mesh._from_handle(borrowed, owned=False, owner=self._handle, source=mesh._source)
+        info = self.info
+        if info["surface"] == "as_is" and info["self_pinch_share"] > SELF_PINCH_WARNING_SHARE:
+            warnings.warn(f"{mesh._source}: surface='as_is' on a solid-walled mesh: the partners of "
+                          f"{100 * info['self_pinch_share']:.0f} % of the paired vertices lie within the "
+                          f"wall (a pinch of the wall against itself); use surface='auto'", stacklevel=2)
 
     @property
     def handle(self) -> c_void_p:
@@ -112,10 +137,14 @@ class Model:
     @property
     def info(self) -> dict:
         """Sizes and timings: vertices, dofs, clamped_vertices, nnz_stiffness, nnz_factor,
-        assembly/symbolic/numeric_seconds, youngs_modulus, poisson_ratio, min/max_thickness."""
+        assembly/symbolic/numeric_seconds, youngs_modulus, poisson_ratio, min/max_thickness;
+        surface ('as_is' or 'midsurface'), inner_vertices, wall_median (m), wall_share,
+        self_pinch_share."""
         info = _abi.out_struct(_abi.ModelInfo)
         lib.tw_model_get_info(self._handle.pointer, byref(info))
-        return {name: getattr(info, name) for name in _INFO_FIELDS}
+        out = {name: getattr(info, name) for name in _INFO_FIELDS}
+        out["surface"] = _SURFACE_NAMES.get(out["surface"], "as_is")
+        return out
 
     def _ids(self, ids) -> np.ndarray:
         ids = np.ascontiguousarray(np.atleast_1d(ids))

@@ -19,7 +19,7 @@ from ._progress import Progress
 from .mesh import Mesh, _address, _Handle, _view
 from .units import parse_quantity
 
-PAIRED, SINGLE, CLAMPED = 1, 2, 4  # TW_MAP_* flags
+PAIRED, SINGLE, CLAMPED, INNER, SOLID = 1, 2, 4, 8, 16  # TW_MAP_* flags
 _METHODS = {"auto": 0, "selected_inversion": 1, "blocked_solves": 2}
 
 
@@ -182,7 +182,8 @@ class StiffnessMap:
         return {"vertices": int(self._nv), "force": self.force,
                 "paired": int(np.count_nonzero(flags & PAIRED)),
                 "single": int(np.count_nonzero(flags & SINGLE)),
-                "clamped": int(np.count_nonzero(flags & CLAMPED)), "stiffness": stats}
+                "clamped": int(np.count_nonzero(flags & CLAMPED)),
+                "inner": int(np.count_nonzero(flags & INNER)), "stiffness": stats}
 
     def __len__(self):
         return self._nv
@@ -191,7 +192,7 @@ class StiffnessMap:
         s = self.summary()
         text = ", ".join(f"{k} {v:.4g} N/m" for k, v in s["stiffness"].items())
         return (f"StiffnessMap({s['vertices']} vertices, F = {s['force']:g} N, {s['paired']} paired, "
-                f"{s['single']} single, {s['clamped']} clamped; {text})")
+                f"{s['single']} single, {s['clamped']} clamped, {s['inner']} inner; {text})")
 
 
-__all__ = ["StiffnessMap", "PAIRED", "SINGLE", "CLAMPED"]
+__all__ = ["StiffnessMap", "PAIRED", "SINGLE", "CLAMPED", "INNER", "SOLID"]

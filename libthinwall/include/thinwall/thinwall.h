@@ -32,7 +32,7 @@ extern "C" {
 /*---- Version ---------------------------------------------------------------------------------*/
 
 #define TW_VERSION_MAJOR 0
-#define TW_VERSION_MINOR 1
+#define TW_VERSION_MINOR 2
 #define TW_VERSION_PATCH 0
 /* The header's version as one number, MAJOR*10000 + MINOR*100 + PATCH. */
 #define TW_VERSION (TW_VERSION_MAJOR * 10000 + TW_VERSION_MINOR * 100 + TW_VERSION_PATCH)
@@ -192,6 +192,62 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
                                    int32_t* partner, double* hit_point, double* distance,
                                    int32_t* rule);
 
+/*---- Mesh: solid walls and mid-surfaces (issue 15) -------------------------------------------*/
+
+/* Class of a vertex in the wall analysis (DESIGN.md §5 "Solid walls"). */
+typedef enum tw_wall_class {
+  TW_WALL_SINGLE = 0, /* a single surface: the mesh is the shell itself (a bottle scan) */
+  TW_WALL_OUTER = 1,  /* outer face of a solid wall (what fingers touch) */
+  TW_WALL_INNER = 2,  /* inner face of a solid wall (the cavity side) */
+  TW_WALL_LIP = 3,    /* where the two faces meet over a rim or an edge */
+  TW_WALL_SOLID = 4   /* part of a solid-walled mesh too thick to be a wall (a mug handle) */
+} tw_wall_class;
+
+typedef struct tw_wall_options {
+  size_t struct_size;
+  double max_wall;        /* the opposite face must lie within this along -n (m); 0.006 */
+  double max_angle_deg;   /* the opposite face's normal must lie within this of the ray; 50 */
+  int32_t escape_rays;    /* rays per side of the outer/inner test; 32 */
+  double min_wall_share;  /* solid-walled when paired faces cover more than this share; 0.1 */
+  double target_edge;     /* mid-surface remeshing target (m); 0 = the mesh's mean edge */
+  int32_t remesh_iterations; /* of the mid-surface; 3 */
+} tw_wall_options;
+
+typedef struct tw_wall_report {
+  size_t struct_size;
+  int32_t solid_walled;   /* 1 when the mesh is modelled as solid walls */
+  int32_t count[5];       /* vertices per tw_wall_class */
+  double share[5];        /* area share per tw_wall_class */
+  double wall_share;      /* area share of outer + inner + lip */
+  double median_wall, p10_wall, p90_wall; /* measured wall over the outer face (m; 0 if none) */
+  char summary[160];      /* e.g. "solid wall over 93 % of the surface, median 1.9 mm (...)" */
+  char warning[480];      /* bad input (a face missing, a wild wall, unpaired faces) or "" */
+} tw_wall_report;
+
+typedef struct tw_midsurface_s* tw_midsurface;
+
+/* Fill wall options with the defaults above. */
+TW_API void tw_wall_options_default(tw_wall_options* options);
+/* Wall analysis: per vertex the measured wall (nv, m, NaN where unpaired) and tw_wall_class (nv);
+ * any output may be NULL; report (struct_size set by the caller) may be NULL. */
+TW_API tw_status tw_mesh_walls(tw_mesh mesh, const tw_wall_options* options, double* thickness,
+                               int32_t* wall_class, tw_wall_report* report);
+/* Mid-surface of a solid-walled mesh (TW_ERR_MESH on a single surface), remeshed, with the
+ * measured wall per mid-surface vertex and a map from every vertex of mesh onto it. */
+TW_API tw_status tw_mesh_midsurface(tw_mesh mesh, const tw_wall_options* options, tw_midsurface* out);
+/* Free a mid-surface (NULL is allowed). */
+TW_API void tw_midsurface_release(tw_midsurface midsurface);
+/* Borrowed handle of the mid-surface mesh, valid while the mid-surface lives. */
+TW_API tw_status tw_midsurface_mesh(tw_midsurface midsurface, tw_mesh* out);
+/* View of the measured wall at each mid-surface vertex (m). */
+TW_API tw_status tw_midsurface_thickness(tw_midsurface midsurface, const double** out);
+/* Views of the map from each vertex of the original mesh: mid-surface triangle (nv), barycentric
+ * coordinates (nv x 3), the mid-surface point (nv x 3, m) and the final tw_wall_class (nv); any
+ * may be NULL. */
+TW_API tw_status tw_midsurface_map(tw_midsurface midsurface, const int32_t** triangle,
+                                   const double** barycentric, const double** point,
+                                   const int32_t** wall_class);
+
 /*---- Materials and finite element model ------------------------------------------------------*/
 
 typedef struct tw_model_s* tw_model;
@@ -213,7 +269,18 @@ typedef struct tw_model_options {
   double base_tolerance;         /* metres; 0 = 1e-3 x extent along up */
   tw_antipode_options antipodes; /* how each vertex's load partner is found (paired loads) */
   int threads;                   /* 0 = all cores */
+  int surface;                   /* tw_surface; TW_SURFACE_AUTO (fields below: ABI 0.2) */
+  tw_wall_options walls;         /* wall analysis and mid-surface settings */
+  int measured_thickness;        /* 1: the mid-surface model uses the measured wall as its
+                                    thickness instead of thickness/thickness_field; 0 */
 } tw_model_options;
+
+/* Which surface the shell model lives on (docs/model.md). */
+typedef enum tw_surface {
+  TW_SURFACE_AUTO = 0,      /* the mid-surface when the mesh is solid-walled, else as given */
+  TW_SURFACE_AS_IS = 1,     /* the mesh as given, each face a shell */
+  TW_SURFACE_MIDSURFACE = 2 /* the mid-surface of the solid wall (TW_ERR_MESH on a single surface) */
+} tw_surface;
 
 typedef struct tw_model_info {
   size_t struct_size;
@@ -222,6 +289,12 @@ typedef struct tw_model_info {
   int64_t nnz_factor;    /* nonzeros of the Cholesky factor */
   double assembly_seconds, symbolic_seconds, numeric_seconds;
   double youngs_modulus, poisson_ratio, min_thickness, max_thickness;
+  int32_t surface;          /* TW_SURFACE_AS_IS or TW_SURFACE_MIDSURFACE: what was modelled (ABI 0.2) */
+  int32_t inner_vertices;   /* vertices of the mesh flagged TW_MAP_INNER (never contacts) */
+  double wall_median;       /* measured wall over the outer face (m); 0 on a single surface */
+  double wall_share;        /* area share of the mesh in solid walls (outer + inner + lip) */
+  double self_pinch_share;  /* as-is model of a solid-walled mesh: share of paired vertices whose
+                               partner lies within the wall (a pinch of the wall against itself) */
 } tw_model_info;
 
 /* Young's modulus (Pa), Poisson's ratio and density (kg/m^3) of a named material preset. */
@@ -273,7 +346,10 @@ typedef struct tw_stiffness_options {
 enum {
   TW_MAP_PAIRED = 1,       /* loaded together with its antipode */
   TW_MAP_SINGLE = 2,       /* no antipode: single-point load against the fixture */
-  TW_MAP_CLAMPED = 4       /* clamped by the fixture: stiffness is +inf */
+  TW_MAP_CLAMPED = 4,      /* clamped by the fixture: stiffness is +inf */
+  TW_MAP_INNER = 8,        /* inner face, lip or solid part of a solid wall: never a contact
+                              (stiffness NaN, no partner); ABI 0.2 */
+  TW_MAP_SOLID = 16        /* with TW_MAP_INNER: a part too thick to be a wall (a handle) */
 };
 
 /* Fill stiffness options with the defaults above. */

@@ -9,10 +9,16 @@
 #include "fem/stiffness_map.hpp"
 #include "grasp/grasp_set.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/midsurface.hpp"
 #include "mesh/neighbours.hpp"
 
 struct tw_mesh_s {
   tw::MeshPtr mesh;
+};
+
+struct tw_midsurface_s {
+  std::shared_ptr<const tw::MidSurface> midsurface;
+  tw_mesh_s mesh;  // borrowed by tw_midsurface_mesh
 };
 
 struct tw_neighbours_s {

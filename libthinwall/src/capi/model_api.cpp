@@ -4,7 +4,9 @@
 
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/wall_options.hpp"
 #include "fem/model.hpp"
+#include "fem/surface_model.hpp"
 
 namespace {
 
@@ -80,6 +82,9 @@ TW_API void tw_model_options_default(tw_model_options* options) {
   options->base_tolerance = 0;
   tw_antipode_options_default(&options->antipodes);
   options->threads = 0;
+  options->surface = TW_SURFACE_AUTO;
+  tw_wall_options_default(&options->walls);
+  options->measured_thickness = 0;
 }
 
 TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, tw_progress_fn progress, void* user,
@@ -92,7 +97,11 @@ TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, 
     if (o.antipodes.struct_size != sizeof(tw_antipode_options))
       throw Error(TW_ERR_INVALID_ARGUMENT, "tw_model_create: options.antipodes.struct_size is not valid "
                                            "(fill the options with tw_model_options_default)");
-    tw::fem::ModelPtr model = tw::fem::build_model(mesh->mesh, o, progress, user);
+    tw::fem::SurfaceSettings surface;
+    surface.surface = o.surface;
+    surface.measured_thickness = o.measured_thickness != 0;
+    tw::capi::translate_walls(o.walls, "tw_model_create", "options.walls", surface.walls, surface.midsurface);
+    tw::fem::ModelPtr model = tw::fem::build_surface_model(mesh->mesh, o, surface, progress, user);
     *out = new tw_model_s{model, tw_mesh_s{model->mesh}};
   });
 }

@@ -255,7 +255,8 @@ const char* material_names() {
   return names.c_str();
 }
 
-ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn progress, void* user) {
+std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn progress, void* user,
+                                   const LoadPairs* load_pairs) {
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
     throw Error(TW_ERR_MESH, "model: the mesh has no triangles");
   auto model = std::make_shared<Model>();
@@ -310,11 +311,16 @@ ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn pro
   report_progress(progress, user, 0.0, "model: antipodes");
   m.partner.assign(nv, -1);
   m.rule.assign(nv, TW_ANTIPODE_NONE);
-  compute_antipodes(surface, o.antipodes, m.partner.data(), nullptr, nullptr, m.rule.data());
+  LoadPairs pairs;
+  if (load_pairs) {
+    pairs = *load_pairs;
+  } else {
+    compute_antipodes(surface, o.antipodes, m.partner.data(), nullptr, nullptr, m.rule.data());
+    for (int32_t v = 0; v < nv; ++v) pairs.emplace_back(v, m.partner[v]);
+  }
   std::vector<std::pair<int32_t, int32_t>> extra;
-  for (int32_t v = 0; v < nv; ++v) {
-    const int32_t p = m.partner[v];
-    if (p < 0 || p == v || m.dof_start[v] < 0 || m.dof_start[p] < 0) continue;
+  for (const auto& [v, p] : pairs) {
+    if (v < 0 || p < 0 || v >= nv || p >= nv || p == v || m.dof_start[v] < 0 || m.dof_start[p] < 0) continue;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
         const int32_t i = m.dof_start[v] + r, j = m.dof_start[p] + c;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +43,19 @@ struct RigidModes {
   std::array<int32_t, 3> support_vertices{};
 };
 
+// The way from a model on a mid-surface back to the mesh the user gave (issue 15): the stiffness
+// map lives on the user's mesh, each outer-face vertex loaded at the model vertex beneath it.
+struct SurfaceTransfer {
+  MeshPtr user_mesh;
+  std::vector<int32_t> anchor;   // per user vertex: the model vertex beneath it (-1: not a contact)
+  std::vector<int32_t> partner;  // per user vertex: its outer-face partner across the object (-1 none)
+  std::vector<int32_t> rule;     // tw_antipode_rule of each partner
+  std::vector<int32_t> flags;    // per user vertex: TW_MAP_INNER (and TW_MAP_SOLID) bits, else 0
+};
+
+// Vertex pairs (of the model's mesh) loaded together, given instead of the model's own antipodes.
+using LoadPairs = std::vector<std::pair<int32_t, int32_t>>;
+
 struct Model {
   MeshPtr mesh;
   Material material;
@@ -58,16 +72,19 @@ struct Model {
   std::optional<RigidModes> rigid; // set for the free fixture only
   tw_model_info info{};
   std::string provenance_json;     // material, thickness, fixture, options, mesh hash, version
+  std::shared_ptr<const SurfaceTransfer> transfer;  // set when the model lives on a mid-surface
 
   int32_t equations() const { return factor ? factor->size() : 0; }
 };
 
 using ModelPtr = std::shared_ptr<const Model>;
 
-// Assembles the DKT + membrane-with-drilling shell model, finds antipodes, factors once.
+// Assembles the DKT + membrane-with-drilling shell model, finds antipodes (or takes the given load
+// pairs into the factor's pattern instead, leaving partner at -1), factors once.
 // Throws TW_ERR_SINGULAR (nothing clamped, disconnected piece, zero thickness) or
 // TW_ERR_INVALID_ARGUMENT (bad material or thickness), naming the cause.
-ModelPtr build_model(MeshPtr mesh, const tw_model_options& options, tw_progress_fn progress, void* user);
+std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& options, tw_progress_fn progress, void* user,
+                                   const LoadPairs* load_pairs = nullptr);
 
 // Translational compliance block between vertices i and j as the fixture defines it: gc_ij itself
 // for the base fixture, the rigid-mode projection above for the free fixture (gc_ij as read from

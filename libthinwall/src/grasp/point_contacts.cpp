@@ -168,7 +168,7 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
       const int32_t y = map.partner[x];
       if (y < 0 || y >= nv || y == x) continue;
       if (map.partner[y] == x && y < x) continue;
-      if (have_flags && ((map.flags[x] | map.flags[y]) & TW_MAP_CLAMPED)) continue;
+      if (have_flags && ((map.flags[x] | map.flags[y]) & (TW_MAP_CLAMPED | TW_MAP_INNER))) continue;
       const Eigen::Vector3d px = mesh.vertices.row(x).transpose(), py = mesh.vertices.row(y).transpose();
       const double width = (py - px).norm();
       if (!(width > 0) || width > o.max_width) continue;

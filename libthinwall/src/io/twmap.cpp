@@ -217,7 +217,7 @@ fem::StiffnessMapPtr load_twmap(const std::string& path) {
     if (faces.data()[k] < 0 || faces.data()[k] >= nv) r.fail("face " + std::to_string(k / 3) + " has a vertex out of range");
   for (int32_t v = 0; v < nv; ++v) {
     if (map->partner[v] < -1 || map->partner[v] >= nv) r.fail("vertex " + std::to_string(v) + " has a partner out of range");
-    if (map->flags[v] & ~(TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED))
+    if (map->flags[v] & ~(TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED | TW_MAP_INNER | TW_MAP_SOLID))
       r.fail("vertex " + std::to_string(v) + " has unknown flags");
     if (map->rule[v] < TW_ANTIPODE_NONE || map->rule[v] > TW_ANTIPODE_HORIZONTAL)
       r.fail("vertex " + std::to_string(v) + " has an unknown antipode rule");

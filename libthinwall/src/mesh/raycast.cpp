@@ -11,11 +11,84 @@
 
 #include <Eigen/Geometry>
 #include <embree3/rtcore.h>
+#include <memory>
 #include <tbb/parallel_for.h>
 
 #include "error.hpp"
 
 namespace tw {
+
+// The Embree device and committed triangle scene behind a RayScene.
+struct RayScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+// Builds the scene from the vertices shifted by the bounding-box centre (Embree is single
+// precision: centring keeps the coordinates' relative precision for meshes far from the origin).
+RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  if (mesh.vertices.rows())
+    s.origin = 0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose();
+  s.device = rtcNewDevice(nullptr);
+  if (!s.device) throw Error(TW_ERR_INTERNAL, "ray casts: Embree could not create a device (error " +
+                                                  std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  s.scene = rtcNewScene(s.device);
+  // Robust (watertight) traversal: a ray through a vertex or along an edge of the mesh, as on
+  // symmetric meshes where the antipode is itself a vertex, must not slip between triangles.
+  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geometry = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* points = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                             3 * sizeof(float), std::size_t(mesh.vertices.rows())));
+  auto* triangles = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), std::size_t(mesh.faces.rows())));
+  if (!points || !triangles) {
+    rtcReleaseGeometry(geometry);
+    throw Error(TW_ERR_OUT_OF_MEMORY, "ray casts: Embree could not allocate the geometry buffers");
+  }
+  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
+    for (int k = 0; k < 3; ++k) points[3 * i + k] = float(mesh.vertices(i, k) - s.origin[k]);
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+    for (int k = 0; k < 3; ++k) triangles[3 * f + k] = unsigned(mesh.faces(f, k));
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(s.scene, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(s.scene);
+  const RTCError error = rtcGetDeviceError(s.device);
+  if (error != RTC_ERROR_NONE)
+    throw Error(TW_ERR_INTERNAL, "ray casts: Embree failed to build the scene (error " + std::to_string(int(error)) + ")");
+}
+
+RayScene::~RayScene() = default;
+
+int32_t RayScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near,
+                            double& t) const {
+  const Eigen::Vector3d local = origin - impl_->origin;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit query{};
+  query.ray.org_x = float(local.x());
+  query.ray.org_y = float(local.y());
+  query.ray.org_z = float(local.z());
+  query.ray.dir_x = float(direction.x());
+  query.ray.dir_y = float(direction.y());
+  query.ray.dir_z = float(direction.z());
+  query.ray.tnear = float(t_near);
+  query.ray.tfar = std::numeric_limits<float>::infinity();
+  query.ray.mask = 0xFFFFFFFFu;
+  query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &query);
+  if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
+  t = query.ray.tfar;
+  return int32_t(query.hit.primID);
+}
+
 namespace {
 
 // Default min_distance as a fraction of the bounding-box diagonal.
@@ -25,74 +98,10 @@ constexpr double kMinDistanceFraction = 1e-4;
 constexpr double kMinHorizontal = 0.1;
 // How far a boundary vertex's ray start moves towards the centroid of its faces (see ray_starts).
 constexpr double kBoundaryNudge = 0.01;
-
-// Owns an Embree device and a committed triangle scene of the mesh.
-class Scene {
- public:
-  // Builds the scene from the vertices shifted by -origin (Embree is single precision: centring
-  // the coordinates keeps their relative precision for meshes far from the world origin).
-  Scene(const Mesh& mesh, const Eigen::Vector3d& origin) {
-    device_ = rtcNewDevice(nullptr);
-    if (!device_) throw Error(TW_ERR_INTERNAL, "antipodes: Embree could not create a device (error " +
-                                                   std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
-    scene_ = rtcNewScene(device_);
-    // Robust (watertight) traversal: a ray through a vertex or along an edge of the mesh, as on
-    // symmetric meshes where the antipode is itself a vertex, must not slip between triangles.
-    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
-    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* points = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), std::size_t(mesh.vertices.rows())));
-    auto* triangles = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), std::size_t(mesh.faces.rows())));
-    if (!points || !triangles) {
-      rtcReleaseGeometry(geometry);
-      throw Error(TW_ERR_OUT_OF_MEMORY, "antipodes: Embree could not allocate the geometry buffers");
-    }
-    for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
-      for (int k = 0; k < 3; ++k) points[3 * i + k] = float(mesh.vertices(i, k) - origin[k]);
-    for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
-      for (int k = 0; k < 3; ++k) triangles[3 * f + k] = unsigned(mesh.faces(f, k));
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene_, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(scene_);
-    const RTCError error = rtcGetDeviceError(device_);
-    if (error != RTC_ERROR_NONE)
-      throw Error(TW_ERR_INTERNAL, "antipodes: Embree failed to build the scene (error " + std::to_string(int(error)) + ")");
-  }
-  ~Scene() {
-    if (scene_) rtcReleaseScene(scene_);
-    if (device_) rtcReleaseDevice(device_);
-  }
-  Scene(const Scene&) = delete;
-  Scene& operator=(const Scene&) = delete;
-
-  // First triangle hit by the ray origin + t direction, t in (t_near, inf): face id or -1, and t.
-  int32_t intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_near, double& t) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRayHit query{};
-    query.ray.org_x = float(origin.x());
-    query.ray.org_y = float(origin.y());
-    query.ray.org_z = float(origin.z());
-    query.ray.dir_x = float(direction.x());
-    query.ray.dir_y = float(direction.y());
-    query.ray.dir_z = float(direction.z());
-    query.ray.tnear = float(t_near);
-    query.ray.tfar = std::numeric_limits<float>::infinity();
-    query.ray.mask = 0xFFFFFFFFu;
-    query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    query.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &context, &query);
-    if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return -1;
-    t = query.ray.tfar;
-    return int32_t(query.hit.primID);
-  }
-
- private:
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
-};
+// Most faces a masked ray crosses before giving up (a wall, a cavity and a far wall take three).
+constexpr int kMaxCrossings = 64;
+// How far past a crossed face the ray goes on (metres; Embree's float t resolves ~1e-8 m here).
+constexpr double kCrossingStep = 1e-6;
 
 // One accepted antipode.
 struct Antipode {
@@ -132,13 +141,21 @@ Settings settings_of(const Mesh& mesh, const tw_antipode_options& options) {
 // Casts from vertex i (ray starting at `start`) along unit direction d: the first hit counts if
 // it leaves the interior through a face whose outward normal lies within max_angle of d (so the
 // paired load -F n_y pushes back against the ray); partner = the hit face's vertex nearest to the
-// hit point.
-bool cast(const Mesh& mesh, const Scene& scene, const Eigen::Vector3d& centre, const Settings& s, Eigen::Index i,
+// hit point. With a target mask, faces with a vertex outside it are crossed (the ray goes on).
+bool cast(const Mesh& mesh, const RayScene& scene, const Settings& s, const std::vector<char>* target, Eigen::Index i,
           const Eigen::Vector3d& start, const Eigen::Vector3d& d, Antipode& out) {
   const Eigen::Vector3d x = mesh.vertices.row(i).transpose();
+  auto is_target = [&](int32_t v) { return !target || (*target)[std::size_t(v)]; };
   // Starting the ray at t = min_distance is the inward offset that avoids hitting x's own faces.
-  double t = 0;
-  const int32_t face = scene.intersect(start - centre, d, s.min_distance, t);
+  double t_near = s.min_distance, t = 0;
+  int32_t face = -1;
+  for (int crossed = 0; crossed <= kMaxCrossings; ++crossed) {
+    face = scene.intersect(start, d, t_near, t);
+    if (face < 0) return false;
+    if (is_target(mesh.faces(face, 0)) && is_target(mesh.faces(face, 1)) && is_target(mesh.faces(face, 2))) break;
+    t_near = t + kCrossingStep;
+    face = -1;
+  }
   if (face < 0) return false;
   const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(face, 0)).transpose();
   const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(face, 1)).transpose();
@@ -205,16 +222,16 @@ Vertices ray_starts(const Mesh& mesh) {
 }  // namespace
 
 void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner, double* hit_point,
-                       double* distance, int32_t* rule) {
+                       double* distance, int32_t* rule, const std::vector<char>* target) {
   const Settings s = settings_of(mesh, options);
   const Eigen::Index nv = mesh.vertices.rows();
   if (mesh.normals.rows() != nv)
     throw Error(TW_ERR_INTERNAL, "antipodes: the mesh has " + std::to_string(mesh.normals.rows()) +
                                      " normals for " + std::to_string(nv) + " vertices");
   if (nv == 0 || mesh.faces.rows() == 0) throw Error(TW_ERR_MESH, "antipodes: the mesh has no faces");
-  const Eigen::Vector3d centre =
-      0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose();
-  const Scene scene(mesh, centre);
+  if (target && target->size() != std::size_t(nv))
+    throw Error(TW_ERR_INTERNAL, "antipodes: the target mask does not have one entry per vertex");
+  const RayScene scene(mesh);
   const Vertices starts = ray_starts(mesh);
 
   tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index i) {
@@ -224,14 +241,15 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
     int32_t how = TW_ANTIPODE_NONE;
     if (n.allFinite() && n.norm() > 0.5) {
       const Eigen::Vector3d inward = -n.normalized();
-      if (s.pinch != TW_PINCH_HORIZONTAL && cast(mesh, scene, centre, s, i, start, inward, found)) how = TW_ANTIPODE_NORMAL;
+      if (s.pinch != TW_PINCH_HORIZONTAL && cast(mesh, scene, s, target, i, start, inward, found)) how = TW_ANTIPODE_NORMAL;
       if (how == TW_ANTIPODE_NONE && s.pinch != TW_PINCH_NORMAL) {
         const Eigen::Vector3d horizontal = inward - inward.dot(s.up) * s.up;
-        if (horizontal.norm() >= kMinHorizontal && cast(mesh, scene, centre, s, i, start, horizontal.normalized(), found))
+        if (horizontal.norm() >= kMinHorizontal && cast(mesh, scene, s, target, i, start, horizontal.normalized(), found))
           how = TW_ANTIPODE_HORIZONTAL;
       }
     }
-    if (partner) partner[i] = found.partner;
+    if (target && !(*target)[std::size_t(i)]) how = TW_ANTIPODE_NONE;
+    if (partner) partner[i] = how ? found.partner : -1;
     if (hit_point)
       for (int k = 0; k < 3; ++k) hit_point[3 * i + k] = how ? found.point[k] : std::nan("");
     if (distance) distance[i] = how ? found.distance : std::nan("");

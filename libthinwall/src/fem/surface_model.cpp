@@ -1,0 +1,152 @@
+// The shell model on the surface the wall analysis chooses (surface_model.hpp).
+#include "fem/surface_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "error.hpp"
+#include "mesh/neighbours.hpp"
+#include "mesh/raycast.hpp"
+
+namespace tw::fem {
+namespace {
+
+const char* surface_name(int surface) {
+  return surface == kSurfaceMidsurface ? "midsurface" : surface == kSurfaceAsIs ? "as_is" : "auto";
+}
+
+// Share of the paired area whose partner lies within the wall (as-is model of a solid-walled
+// mesh): the pinch of the wall against itself that the mid-surface model avoids.
+double self_pinch_share(const Mesh& mesh, const Model& model, const WallAnalysis& walls, double max_wall) {
+  double paired = 0, within = 0;
+  for (int32_t v = 0; v < mesh.vertex_count(); ++v) {
+    const int32_t p = model.partner[v];
+    if (p < 0 || p == v) continue;
+    paired += mesh.areas[v];
+    const int32_t c = walls.wall_class[std::size_t(v)];
+    if ((c == kWallOuter || c == kWallInner) && (mesh.vertices.row(v) - mesh.vertices.row(p)).norm() <= max_wall)
+      within += mesh.areas[v];
+  }
+  return paired > 0 ? within / paired : 0.0;
+}
+
+// The model's provenance with the surface model and the measured wall added.
+std::string with_surface(const std::string& provenance, const Model& model, const WallAnalysis& walls,
+                         const SurfaceSettings& s, const Mesh& user_mesh) {
+  nlohmann::json j = nlohmann::json::parse(provenance);
+  j["surface"] = {{"model", surface_name(model.info.surface)},
+                  {"requested", surface_name(s.surface)},
+                  {"wall_summary", walls.summary},
+                  {"wall_warning", walls.warning},
+                  {"wall_median", walls.median},
+                  {"wall_p10", walls.p10},
+                  {"wall_p90", walls.p90},
+                  {"wall_share", walls.wall_share},
+                  {"max_wall", s.walls.max_wall},
+                  {"measured_thickness", s.measured_thickness},
+                  {"self_pinch_share", model.info.self_pinch_share}};
+  if (model.transfer) {
+    j["surface"]["midsurface_hash"] = model.mesh->hash;
+    j["surface"]["midsurface_vertices"] = model.mesh->vertex_count();
+    j["mesh_hash"] = user_mesh.hash;  // the map lives on the user's mesh
+  }
+  return j.dump();
+}
+
+// Per mid-surface vertex: the user's thickness field at the nearest outer-face vertex.
+std::vector<double> carried_field(const Mesh& user, const MidSurface& mid, const double* field) {
+  std::vector<int32_t> outer;
+  for (int32_t v = 0; v < user.vertex_count(); ++v)
+    if (mid.wall_class[std::size_t(v)] == kWallOuter) outer.push_back(v);
+  Vertices points(Eigen::Index(outer.size()), 3);
+  for (std::size_t k = 0; k < outer.size(); ++k)
+    points.row(Eigen::Index(k)) = Eigen::RowVector3d::Map(&mid.point[3 * std::size_t(outer[k])]);
+  const PointIndex index(points);
+  std::vector<double> out(std::size_t(mid.mesh->vertex_count()));
+  for (int32_t v = 0; v < mid.mesh->vertex_count(); ++v)
+    out[std::size_t(v)] = field[outer[std::size_t(index.nearest(mid.mesh->vertices.row(v).transpose()))]];
+  return out;
+}
+
+// The transfer from the mid-surface back to the user's mesh: anchors, partners across the
+// object (rays crossing every face without an outer vertex), flags.
+std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid, tw_antipode_options antipodes,
+                                             double max_wall) {
+  const int32_t nv = user->vertex_count();
+  auto t = std::make_shared<SurfaceTransfer>();
+  t->user_mesh = user;
+  t->anchor.assign(std::size_t(nv), -1);
+  t->partner.assign(std::size_t(nv), -1);
+  t->rule.assign(std::size_t(nv), TW_ANTIPODE_NONE);
+  t->flags.assign(std::size_t(nv), 0);
+  std::vector<char> outer(std::size_t(nv), 0);
+  for (int32_t v = 0; v < nv; ++v) {
+    const int32_t c = mid.wall_class[std::size_t(v)];
+    if (c != kWallOuter) {
+      t->flags[std::size_t(v)] = TW_MAP_INNER | (c == kWallSolid ? TW_MAP_SOLID : 0);
+      continue;
+    }
+    outer[std::size_t(v)] = 1;
+    const double* w = &mid.barycentric[3 * std::size_t(v)];
+    const int k = int(std::max_element(w, w + 3) - w);
+    t->anchor[std::size_t(v)] = mid.mesh->faces(mid.triangle[std::size_t(v)], k);
+  }
+  // A partner across the object lies beyond the wall: nearer hits are the wall itself.
+  antipodes.min_distance = std::max(antipodes.min_distance, max_wall);
+  compute_antipodes(*user, antipodes, t->partner.data(), nullptr, nullptr, t->rule.data(), &outer);
+  return t;
+}
+
+}  // namespace
+
+ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, const SurfaceSettings& s,
+                             tw_progress_fn progress, void* user) {
+  if (s.surface != kSurfaceAuto && s.surface != kSurfaceAsIs && s.surface != kSurfaceMidsurface)
+    throw Error(TW_ERR_INVALID_ARGUMENT, "model: surface = " + std::to_string(s.surface) +
+                                             " is not auto (0), as_is (1) or midsurface (2)");
+  if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
+    throw Error(TW_ERR_MESH, "model: the mesh has no triangles");
+  report_progress(progress, user, 0.0, "model: walls");
+  const WallAnalysis walls = analyse_walls(*mesh, s.walls);
+  const bool on_mid = s.surface == kSurfaceMidsurface || (s.surface == kSurfaceAuto && walls.solid_walled);
+  std::shared_ptr<Model> model;
+  if (!on_mid) {
+    if (s.measured_thickness)
+      throw Error(TW_ERR_INVALID_ARGUMENT, "model of " + mesh->source + ": a measured thickness needs a solid wall, "
+                                           "and this mesh is modelled as given (" + walls.summary + ")");
+    model = build_model(mesh, options, progress, user);
+    model->info.surface = kSurfaceAsIs;
+    if (walls.solid_walled) model->info.self_pinch_share = self_pinch_share(*mesh, *model, walls, s.walls.max_wall);
+  } else {
+    report_progress(progress, user, 0.02, "model: mid-surface");
+    const MidSurface mid = build_midsurface(*mesh, walls, s.midsurface);
+    std::shared_ptr<SurfaceTransfer> transfer = transfer_of(mesh, mid, options.antipodes, s.walls.max_wall);
+    LoadPairs pairs;
+    for (int32_t v = 0; v < mesh->vertex_count(); ++v) {
+      const int32_t p = transfer->partner[std::size_t(v)];
+      if (transfer->anchor[std::size_t(v)] >= 0 && p >= 0)
+        pairs.emplace_back(transfer->anchor[std::size_t(v)], transfer->anchor[std::size_t(p)]);
+    }
+    tw_model_options o = options;
+    std::vector<double> thickness;
+    if (s.measured_thickness)
+      thickness = mid.thickness;
+    else if (options.thickness_field)
+      thickness = carried_field(*mesh, mid, options.thickness_field);
+    if (!thickness.empty()) o.thickness_field = thickness.data();
+    model = build_model(mid.mesh, o, progress, user, &pairs);
+    model->info.surface = kSurfaceMidsurface;
+    model->info.inner_vertices =
+        int32_t(std::count_if(transfer->flags.begin(), transfer->flags.end(), [](int32_t f) { return f & TW_MAP_INNER; }));
+    model->transfer = std::move(transfer);
+  }
+  model->info.wall_median = walls.solid_walled ? walls.median : 0.0;
+  model->info.wall_share = walls.solid_walled ? walls.wall_share : 0.0;
+  model->provenance_json = with_surface(model->provenance_json, *model, walls, s, *mesh);
+  return model;
+}
+
+}  // namespace tw::fem
