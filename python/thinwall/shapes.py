@@ -183,16 +183,25 @@ def cylinder(radius=0.03, height=0.1, resolution=64, thickness=3.5e-4, closed=Tr
 
 
 def cup(rim="none", top_radius=0.04, height=0.1, flare_deg=5.7, resolution=64, thickness=3.5e-4,
-        band_thickness=None, band_width=0.01, bead_radius=0.0025):
+        band_thickness=None, band_width=0.01, bead_radius=0.0025, wall=None):
     """A plastic cup: closed flat base, a wall flaring by flare_deg, open top.
 
     rim="none": plain wall; rim="band": the thickness field is band_thickness (default 3x the
     wall) over the top band_width of the wall; rim="bead": the geometry ends in a rolled rim, the
     wall curling outward into a 270-degree roll of radius bead_radius (top at height +
     bead_radius). resolution 64 gives 1,929 vertices ("none"/"band").
+
+    wall (metres, rim "none" only): the closed solid a scanner or CAD model gives instead, the
+    plain cup's surface offset by +-wall/2 (outer and inner face), joined by a half-round lip over
+    the rim and a solid base disc from z = -wall/2 to wall/2; the thickness field is `thickness`.
     """
     if rim not in ("none", "band", "bead"):
         raise ValueError(f"rim must be 'none', 'band' or 'bead', got {rim!r}")
+    if wall is not None:
+        if rim != "none":
+            raise ValueError(f"a solid wall is built on the plain cup (rim='none'), got rim={rim!r}")
+        _check_positive(wall=wall)
+        return _solid_cup(top_radius, height, flare_deg, resolution, thickness, wall)
     band_thickness = 3.0 * thickness if band_thickness is None else band_thickness
     _check_positive(top_radius=top_radius, height=height, thickness=thickness,
                     band_thickness=band_thickness, band_width=band_width, bead_radius=bead_radius)
@@ -211,6 +220,32 @@ def cup(rim="none", top_radius=0.04, height=0.1, flare_deg=5.7, resolution=64, t
         return _finish(meridian, edge, lambda r, z: np.where(z >= height - band_width - 1e-12,
                                                              band_thickness, thickness))
     return _finish(meridian, edge, lambda r, z: thickness)
+
+
+def _solid_cup(top_radius, height, flare_deg, resolution, thickness, wall):
+    """The closed solid of the plain cup's surface with a wall `wall` thick (see :func:`cup`)."""
+    _check_positive(top_radius=top_radius, height=height, thickness=thickness)
+    _check_resolution(resolution)
+    base_radius = top_radius - height * math.tan(math.radians(flare_deg))
+    if not 0 <= flare_deg < 45 or base_radius <= wall:
+        raise ValueError(f"flare_deg {flare_deg!r} over height {height} leaves no base for a {wall} m wall")
+    length = math.hypot(top_radius - base_radius, height)
+    tangent = np.array([top_radius - base_radius, height]) / length
+    normal = np.array([tangent[1], -tangent[0]])  # outward, in (r, z)
+    half = 0.5 * wall
+
+    def corner(side):  # where the offset wall meets the offset base plane z = -side * half
+        start = np.array([base_radius, 0.0]) + side * half * normal
+        s = (-side * half - start[1]) / tangent[1]
+        return tuple(start + s * tangent)
+
+    top_out = tuple(np.array([top_radius, height]) + half * normal)
+    top_in = tuple(np.array([top_radius, height]) - half * normal)
+    phi = math.atan2(normal[1], normal[0])
+    meridian = (_Meridian((0.0, -half)).line(corner(1)).line(top_out)
+                .arc((top_radius, height), half, phi, phi + math.pi)
+                .line(corner(-1)).line((0.0, half)))
+    return _finish(meridian, 2 * math.pi * top_radius / resolution, lambda r, z: thickness)
 
 
 def bottle(height=0.2, radius=0.035, resolution=64, wall=3.5e-4, cap_thickness=1.5e-3,

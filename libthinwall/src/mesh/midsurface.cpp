@@ -168,6 +168,8 @@ MidSurface build_midsurface(const Mesh& mesh, const WallAnalysis& walls, const M
   mid->report.nonmanifold_edges = topology.nonmanifold_edges;
   mid->report.nonmanifold_vertices = topology.nonmanifold_vertices;
   mid->report.watertight = topology.watertight;
+  const Eigen::RowVector3d extent = vertices.colwise().maxCoeff() - vertices.colwise().minCoeff();
+  for (int k = 0; k < 3; ++k) mid->report.extent[k] = extent[k];
   mid->vertices = std::move(vertices);
   mid->faces = std::move(faces);
   mid->source = mesh.source + " (mid-surface)";

@@ -40,7 +40,7 @@ constexpr double kEscapeConeDeg = 60;
 constexpr int kSmoothingPasses = 2;
 // Warnings: percentile ratio of a wildly varying wall; share of solid or unpaired area.
 constexpr double kWildRatio = 3.0;
-constexpr double kUnpairedWarnShare = 0.2;
+constexpr double kUnpairedWarnShare = 0.05;
 
 void check_settings(const WallSettings& s) {
   if (!(std::isfinite(s.max_wall) && s.max_wall > 0 && s.max_wall < 1))
