@@ -208,7 +208,7 @@ typedef struct tw_wall_options {
   double max_wall;        /* the opposite face must lie within this along -n (m); 0.006 */
   double max_angle_deg;   /* the opposite face's normal must lie within this of the ray; 50 */
   int32_t escape_rays;    /* rays per side of the outer/inner test; 32 */
-  double min_wall_share;  /* solid-walled when paired faces cover more than this share; 0.1 */
+  double min_wall_share;  /* solid-walled when paired faces cover more than this share; 0.3 */
   double target_edge;     /* mid-surface remeshing target (m); 0 = the mesh's mean edge */
   int32_t remesh_iterations; /* of the mid-surface; 3 */
 } tw_wall_options;

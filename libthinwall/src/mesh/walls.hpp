@@ -25,7 +25,7 @@ struct WallSettings {
   double max_wall = 0.006;      // metres: the opposite face must lie within this along -n
   double max_angle_deg = 50;    // the opposite face's normal must lie within this of the ray
   int escape_rays = 32;         // rays per side of the escape test that tells outer from inner
-  double min_wall_share = 0.1;  // a mesh is solid-walled when paired faces cover more than this
+  double min_wall_share = 0.3;  // a mesh is solid-walled when paired faces cover more than this
 };
 
 // Result: per-vertex thickness and class, and the summary the reports print.
