@@ -109,7 +109,6 @@ ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, cons
                                              " is not auto (0), as_is (1) or midsurface (2)");
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
     throw Error(TW_ERR_MESH, "model: the mesh has no triangles");
-  report_progress(progress, user, 0.0, "model: walls");
   const WallAnalysis walls = analyse_walls(*mesh, s.walls);
   const bool on_mid = s.surface == kSurfaceMidsurface || (s.surface == kSurfaceAuto && walls.solid_walled);
   std::shared_ptr<Model> model;

@@ -1,4 +1,4 @@
-"""``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality."""
+"""``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality, walls."""
 from __future__ import annotations
 
 import json
@@ -95,6 +95,7 @@ def format_text(info: dict) -> str:
     if r["remeshed"]:
         lines.append(f"remeshed    to {1000 * r['target_edge']:.3g} mm: " +
                      _quality_line(r["quality_after"]))
+    lines.append(f"walls       {r['walls']}")
     lines.append(f"hash        {info['hash']}")
     return "\n".join(lines)
 
