@@ -1,10 +1,14 @@
 """Regenerates the score figures of docs/scores.md in docs/figures/ (the paper's Fig. 1 for the
-built-in bottle and the two cups, and the cup comparison of Fig. 1 d):
+built-in bottle and the two cups, and the cup comparison of Fig. 1 d) and the solid-walled YCB
+scans of docs/model.md (cup 065-d and the bowl 024, modelled on their mid-surface, pinches across
+the object; skipped when ../shared/assets, or THINWALL_ASSETS, is absent):
 
-    THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python docs/make_figures.py
+    THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python docs/make_figures.py [--ycb-only]
 """
 from __future__ import annotations
 
+import argparse
+import os
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +18,30 @@ from thinwall import plot, shapes
 
 FIGURES = Path(__file__).resolve().parent / "figures"
 RESOLUTION = 96
+ASSETS = Path(os.environ.get("THINWALL_ASSETS", Path(__file__).resolve().parents[1].parent / "shared" / "assets"))
+# The scans: remeshed at 3 mm, PP with a 0.5 mm physical wall (the scan's is about 1.8 mm), the
+# base clamp 2 mm above the lowest mid-surface point (a scanned foot is not flat to 0.1 mm), and
+# the widest pinch a gripper opening of 150 mm allows (the bowl is 160 mm across).
+YCB = {"ycb_065-d_cups": ("YCB cup 065-d", 0.085), "ycb_024_bowl": ("YCB bowl 024", 0.15)}
+
+
+def ycb_figures():
+    """The Fig. 1-style figures of the solid-walled YCB scans, when the assets are present."""
+    for name, (label, max_width) in YCB.items():
+        path = ASSETS / "objects" / name / "nontextured.stl"
+        if not path.is_file():
+            print(f"{path} is absent: {name} skipped")
+            continue
+        mesh = thinwall.Mesh.load(path, target_edge=0.003)
+        model = thinwall.Model(mesh, material="pp", thickness=5e-4, base_tolerance=0.002)
+        smap = model.stiffness_map(force=10.0)
+        maps = thinwall.score_maps(smap, force=10.0)
+        grasps = thinwall.rank_point_contacts(smap, force=10.0, top=20, max_width=max_width)
+        info = model.info
+        report(name, smap, maps, grasps, 10.0)
+        plot.score_figure(smap, maps, grasps, path=FIGURES / f"{name}.png",
+                          title=f"{label}: mid-surface model (scan wall {1e3 * info['wall_median']:.1f} mm, "
+                                f"PP 0.5 mm), inner face not a contact; $F_G$ = 10 N")
 
 
 def analyse(mesh, thickness, force):
@@ -31,7 +59,13 @@ def report(name, smap, maps, grasps, force):
 
 
 def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ycb-only", action="store_true", help="only the YCB scan figures")
+    args = parser.parse_args()
     FIGURES.mkdir(parents=True, exist_ok=True)
+    ycb_figures()
+    if args.ycb_only:
+        return 0
     # The bottle at the paper's 20 N (its bottle experiment): at 10 N a 0.35 mm PET body deflects
     # about 2.4 mm, under delta_max, and S_d would not tell the body from the shoulder.
     mesh, thickness = shapes.bottle(resolution=RESOLUTION, wall=3.5e-4, cap_thickness=1.5e-3)

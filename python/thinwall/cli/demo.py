@@ -79,3 +79,6 @@ def run_grippers(args, smap, maps, force, step) -> None:
                    title=f"two_tip gripper at its best grasp; $F_G$ = {force:g} N")
     step(f"figure written to {png}")
     plan_with("parallel_pad")
+    step("scanned containers (YCB cups, bowl, mug) are solid-walled: they are modelled on the "
+         "mid-surface of their wall, with pinches across the object; docs/figures/ycb_065-d_cups.png "
+         "and docs/figures/ycb_024_bowl.png show them (docs/model.md, 'Surface models')")
