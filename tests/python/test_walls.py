@@ -136,3 +136,17 @@ def test_a_missing_face_is_named_with_its_share(solid):
     assert report.solid_walled and "no opposite face" in report.warning, report.warning
     share = report.shares["solid"]
     assert f"{100 * share:.0f} % of the surface" in report.warning and share > 0.05
+
+
+def test_a_wildly_varying_wall_is_named():
+    """A 1 mm wall thickened to 4 mm over half the cup: the warning gives the percentiles and the share."""
+    mesh, _ = shapes.cup(wall=0.001)
+    walls = mesh.walls()
+    v = np.array(mesh.vertices)
+    radial = np.c_[v[:, :2], np.zeros(len(v))]
+    radial /= np.maximum(np.linalg.norm(radial, axis=1), 1e-12)[:, None]
+    thick = walls.mask("outer") & (v[:, 0] > 0) & (v[:, 2] > 0.01)
+    v[thick] += 0.003 * radial[thick]
+    report = thinwall.Mesh(v, mesh.faces).walls()
+    assert report.solid_walled
+    assert "the wall varies wildly" in report.warning and "over twice the median" in report.warning, report.warning
