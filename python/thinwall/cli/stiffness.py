@@ -33,6 +33,9 @@ def register(subparsers) -> None:
                         help="clamp the base (default) or leave the object free")
     parser.add_argument("--pinch", choices=("auto", "normal", "horizontal"), default="auto",
                         help="how each vertex's load partner is found (default auto)")
+    parser.add_argument("--surface", choices=("auto", "as_is", "midsurface"), default="auto",
+                        help="surface the shell lives on (default auto: the mid-surface of a "
+                             "solid wall, e.g. a scanned cup; docs/model.md)")
     parser.add_argument("--target-edge", metavar="LENGTH", help="remesh to this edge length, e.g. 3mm")
     parser.add_argument("--scale", type=float, default=1.0,
                         help="multiply file coordinates by this (0.001 for millimetres)")
@@ -74,7 +77,8 @@ def run(args) -> int:
     clock = time.perf_counter()
     mesh, thickness = _mesh_and_thickness(args)
     model = Model(mesh, material=args.material, thickness=thickness, E=args.E, nu=args.nu,
-                  fixture=args.fixture, pinch=args.pinch, progress=not args.quiet)
+                  fixture=args.fixture, pinch=args.pinch, progress=not args.quiet,
+                  surface=args.surface)
     model_seconds = time.perf_counter() - clock
     smap = StiffnessMap.compute(model, force=parse_quantity(args.force, "force"),
                                 progress=not args.quiet, method=args.method)
@@ -89,6 +93,11 @@ def run(args) -> int:
           f"stiffness {s.get('min', math.nan):.4g} / {s.get('median', math.nan):.4g} / "
           f"{s.get('max', math.nan):.4g} N/m (min / median / max); model {model_seconds:.2f} s, "
           f"map {map_seconds:.2f} s")
+    info = model.info
+    if info["surface"] == "midsurface":
+        print(f"surface: mid-surface of a solid wall ({100 * info['wall_share']:.0f} % of the surface, "
+              f"median {1e3 * info['wall_median']:.2g} mm); {info['inner_vertices']} inner-face and lip "
+              f"vertices are never contacts")
     if args.json:
         document = dict(summary, mesh=args.mesh, output=args.output, ply=args.ply,
                         model=model.info, provenance=smap.provenance,
