@@ -37,3 +37,8 @@ __all__ += ["StiffnessMap"]
 from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
+
+# solid walls and mid-surfaces (issue 15)
+from .walls import MidSurface, Walls  # noqa: E402
+
+__all__ += ["Walls", "MidSurface"]

@@ -150,3 +150,14 @@ def test_a_wildly_varying_wall_is_named():
     report = thinwall.Mesh(v, mesh.faces).walls()
     assert report.solid_walled
     assert "the wall varies wildly" in report.warning and "over twice the median" in report.warning, report.warning
+
+
+def test_a_thickness_field_is_carried_to_the_midsurface(solid, maps):
+    """A constant per-vertex field on the solid gives the constant-thickness map (within 1e-9)."""
+    field = np.full(solid.vertex_count, 4e-4)
+    model = Model(solid, thickness=field)
+    assert model.info["min_thickness"] == pytest.approx(4e-4) and model.info["max_thickness"] == pytest.approx(4e-4)
+    a, b = model.stiffness_map().stiffness, maps[2].stiffness_map().stiffness
+    finite = np.isfinite(a)
+    np.testing.assert_array_equal(finite, np.isfinite(b))
+    np.testing.assert_allclose(a[finite], b[finite], rtol=1e-9)
