@@ -161,3 +161,17 @@ def test_a_thickness_field_is_carried_to_the_midsurface(solid, maps):
     finite = np.isfinite(a)
     np.testing.assert_array_equal(finite, np.isfinite(b))
     np.testing.assert_allclose(a[finite], b[finite], rtol=1e-9)
+
+
+def test_format_1_twmap_files_still_load(tmp_path):
+    """A .twmap of format 1 (the version field at byte 8 set to 1) loads; format 2 is written."""
+    single, _ = shapes.cup(resolution=32)
+    smap = Model(single, thickness=4e-4).stiffness_map()
+    path = tmp_path / "cup.twmap"
+    smap.save(path)
+    data = bytearray(path.read_bytes())
+    assert int.from_bytes(data[8:12], "little") == 2
+    data[8:12] = (1).to_bytes(4, "little")
+    old = tmp_path / "old.twmap"
+    old.write_bytes(bytes(data))
+    np.testing.assert_array_equal(StiffnessMap.load(old).stiffness, smap.stiffness)
