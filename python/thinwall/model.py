@@ -23,7 +23,7 @@ _FIXTURES = {"base": 0, "free": 1}
 _SURFACES = {"auto": 0, "as_is": 1, "midsurface": 2}
 _SURFACE_NAMES = {1: "as_is", 2: "midsurface"}
 # An as-is model whose pairs lie within the wall on more than this share warns (never silent).
-SELF_PINCH_WARNING_SHARE = 0.1
+SELF_PINCH_WARNING_SHARE = 0.05
 _INFO_FIELDS = tuple(name for name, _ in _abi.ModelInfo._fields_ if name != "struct_size")
 
 
@@ -120,9 +120,10 @@ class Model:
         self._mesh = Mesh._from_handle(borrowed, owned=False, owner=self._handle, source=mesh._source)
         info = self.info
         if info["surface"] == "as_is" and info["self_pinch_share"] > SELF_PINCH_WARNING_SHARE:
-            warnings.warn(f"{mesh._source}: surface='as_is' on a solid-walled mesh: the partners of "
+            warnings.warn(f"{mesh._source}: modelled as given (surface='as_is'): the partners of "
                           f"{100 * info['self_pinch_share']:.0f} % of the paired vertices lie within the "
-                          f"wall (a pinch of the wall against itself); use surface='auto'", stacklevel=2)
+                          f"wall (a pinch of the wall against itself); surface='midsurface' models a solid wall",
+                          stacklevel=2)
 
     @property
     def handle(self) -> c_void_p:

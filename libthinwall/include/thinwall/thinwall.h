@@ -293,8 +293,8 @@ typedef struct tw_model_info {
   int32_t inner_vertices;   /* vertices of the mesh flagged TW_MAP_INNER (never contacts) */
   double wall_median;       /* measured wall over the outer face (m); 0 on a single surface */
   double wall_share;        /* area share of the mesh in solid walls (outer + inner + lip) */
-  double self_pinch_share;  /* as-is model of a solid-walled mesh: share of paired vertices whose
-                               partner lies within the wall (a pinch of the wall against itself) */
+  double self_pinch_share;  /* as-is model: share of the paired area whose partner lies within a
+                               wall (a pinch of the wall against itself); 0 on a mid-surface */
 } tw_model_info;
 
 /* Young's modulus (Pa), Poisson's ratio and density (kg/m^3) of a named material preset. */

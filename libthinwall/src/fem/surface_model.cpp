@@ -18,16 +18,16 @@ const char* surface_name(int surface) {
   return surface == kSurfaceMidsurface ? "midsurface" : surface == kSurfaceAsIs ? "as_is" : "auto";
 }
 
-// Share of the paired area whose partner lies within the wall (as-is model of a solid-walled
-// mesh): the pinch of the wall against itself that the mid-surface model avoids.
+// Share of the paired area whose partner lies within a wall (as-is model; vertices with an
+// opposite face within max_wall, on a solid-walled mesh or not): the pinch of the wall against
+// itself that the mid-surface model avoids.
 double self_pinch_share(const Mesh& mesh, const Model& model, const WallAnalysis& walls, double max_wall) {
   double paired = 0, within = 0;
   for (int32_t v = 0; v < mesh.vertex_count(); ++v) {
     const int32_t p = model.partner[v];
     if (p < 0 || p == v) continue;
     paired += mesh.areas[v];
-    const int32_t c = walls.wall_class[std::size_t(v)];
-    if ((c == kWallOuter || c == kWallInner) && (mesh.vertices.row(v) - mesh.vertices.row(p)).norm() <= max_wall)
+    if (std::isfinite(walls.thickness[std::size_t(v)]) && (mesh.vertices.row(v) - mesh.vertices.row(p)).norm() <= max_wall)
       within += mesh.areas[v];
   }
   return paired > 0 ? within / paired : 0.0;
@@ -100,6 +100,18 @@ std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid
   return t;
 }
 
+// The mid-surface, or an error that names the wall found and the way out.
+MidSurface midsurface_of(const Mesh& mesh, const WallAnalysis& walls, const SurfaceSettings& s) {
+  try {
+    return build_midsurface(mesh, walls, s.midsurface);
+  } catch (const Error& e) {
+    if (s.surface != kSurfaceAuto || e.status() != TW_ERR_MESH) throw;
+    throw Error(TW_ERR_MESH, "model of " + mesh.source + ": " + walls.summary +
+                                 ", but its mid-surface could not be built (" + e.what() +
+                                 "); surface = as_is models the mesh as given");
+  }
+}
+
 }  // namespace
 
 ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, const SurfaceSettings& s,
@@ -118,10 +130,10 @@ ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, cons
                                            "and this mesh is modelled as given (" + walls.summary + ")");
     model = build_model(mesh, options, progress, user);
     model->info.surface = kSurfaceAsIs;
-    if (walls.solid_walled) model->info.self_pinch_share = self_pinch_share(*mesh, *model, walls, s.walls.max_wall);
+    model->info.self_pinch_share = self_pinch_share(*mesh, *model, walls, s.walls.max_wall);
   } else {
     report_progress(progress, user, 0.02, "model: mid-surface");
-    const MidSurface mid = build_midsurface(*mesh, walls, s.midsurface);
+    const MidSurface mid = midsurface_of(*mesh, walls, s);
     std::shared_ptr<SurfaceTransfer> transfer = transfer_of(mesh, mid, options.antipodes, s.walls.max_wall);
     LoadPairs pairs;
     for (int32_t v = 0; v < mesh->vertex_count(); ++v) {
