@@ -1,6 +1,8 @@
 """Solid walls (issue 15): the wall analysis, the mid-surface and the surface models on the
 generated solid cup (thinwall.shapes.cup(wall=...)), against the single-surface cup of the same
 mid-surface. Tolerances are stated in each test's first line."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -90,13 +92,21 @@ def test_solid_cup_gives_the_map_of_the_single_surface_cup(solid, maps):
 
 
 def test_contacts_never_touch_the_inner_face(solid, maps):
-    """Ranked point-contact grasps use outer-face vertices only and span the cup (> 60 mm)."""
+    """Point-contact grasps and gripper poses use outer-face vertices only, span the cup (> 60 mm);
+    S_G is 0 on the inner face."""
     smap = maps[2].stiffness_map()
     grasps = rank_point_contacts(smap, max_width=0.1, top=20, feasible_only=False)
     assert len(grasps) > 0
     for g in grasps:
         assert not np.any(smap.flags[np.asarray(g.vertices)] & INNER)
         assert g.width > 0.06
+    maps_ = thinwall.score_maps(smap)
+    assert maps_["S_G"][(smap.flags & INNER) != 0].max() == 0.0
+    gripper = thinwall.Gripper.from_urdf(Path(__file__).resolve().parents[2] / "grippers" / "parallel_pad" / "parallel_pad.urdf")
+    poses = thinwall.plan(smap, gripper, contact="flat_pad", force=10.0, top=5)
+    assert len(poses) > 0
+    for p in poses:
+        assert not np.any(smap.flags[np.asarray(p.vertices)] & INNER)
 
 
 def test_as_is_on_a_solid_wall_says_the_partners_lie_within_the_wall(solid):
