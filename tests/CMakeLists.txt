@@ -5,7 +5,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(TW_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Third-party test assets")
-set(TW_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/tests/data")
 
 file(GLOB TW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c/*.cpp)
 foreach(source ${TW_TEST_SOURCES})
@@ -18,7 +17,7 @@ foreach(source ${TW_TEST_SOURCES})
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
   target_compile_definitions(${name} PRIVATE
-    TW_ASSETS_DIR="${TW_ASSETS_DIR}" TW_TEST_DATA_DIR="${TW_TEST_DATA_DIR}"
+    TW_ASSETS_DIR="${TW_ASSETS_DIR}"
     TW_PLUGIN_DIR="${TW_PLUGIN_OUTPUT_DIR}" TW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()

@@ -17,23 +17,25 @@ __all__ = ["HEADER_VERSION", "__version__", "Mesh", "ThinwallError", "InvalidArg
            "CancelledError", "OutOfMemoryError", "InternalError", "MismatchError",
            "LibraryNotFoundError", "VersionMismatchError"]
 
-# scores and grasps (issue 4)
+# scores and grasps
 from .grasp import Grasp, Grasps  # noqa: E402
 from .scores import rank_point_contacts, score_maps  # noqa: E402
 
 __all__ += ["Grasp", "Grasps", "score_maps", "rank_point_contacts"]
 
-# finite element model (issue 3)
+# finite element model
 from .model import Model, materials  # noqa: E402
 
 __all__ += ["Model", "materials"]
 
-# stiffness map (issue 3)
+# stiffness map
 from .stiffness_map import StiffnessMap  # noqa: E402
 
 __all__ += ["StiffnessMap"]
 
-# gripper, plugins, planner (issue 5)
-from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
+# gripper, plugins, planner
+from .gripper import Gripper  # noqa: E402
+from .planner import plan  # noqa: E402
+from .plugins import plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]

@@ -73,7 +73,7 @@ class StiffnessOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("force", c_double), ("method", c_int), ("block_size", c_int), ("threads", c_int)]
 
 
-# ---- scores and grasps (issue 4): structs
+# ---- scores and grasps: structs
 class ScoreOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("force", c_double), ("w_d", c_double),
                 ("w_n", c_double), ("w_c", c_double), ("w_h", c_double),
@@ -98,7 +98,7 @@ class Grasp(ctypes.Structure):
                 ("vertex", c_int32 * 2), ("joint_count", c_int32)]
 
 
-# ---- gripper, plugins, planner (issue 5): structs
+# ---- gripper, plugins, planner: structs
 class GripperOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("config_path", c_char_p), ("package_path", c_char_p),
                 ("ignore_self_collision", c_int)]
@@ -213,7 +213,7 @@ _FUNCTIONS = [
     ("tw_stiffness_map_flags", [c_void_p, POINTER(c_int32_p)], _STATUS),
     ("tw_stiffness_map_compliance", [c_void_p, POINTER(c_double_p)], _STATUS),
     ("tw_stiffness_map_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
-    # ---- scores and grasps (issue 4)
+    # ---- scores and grasps
     ("tw_score_options_default", [POINTER(ScoreOptions)], None),
     ("tw_score_maps", [c_void_p, POINTER(ScoreOptions), c_double_p, c_double_p, c_double_p,
                        c_double_p, c_double_p], _STATUS),
@@ -225,7 +225,7 @@ _FUNCTIONS = [
     ("tw_grasp_set_joints", [c_void_p, c_int32, c_int32_p, POINTER(POINTER(c_char_p)),
                              POINTER(c_double_p)], _STATUS),
     ("tw_grasp_set_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
-    # ---- gripper, plugins, planner (issue 5)
+    # ---- gripper, plugins, planner
     ("tw_gripper_options_default", [POINTER(GripperOptions)], None),
     ("tw_gripper_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),
     ("tw_gripper_release", [c_void_p], None),

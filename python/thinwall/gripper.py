@@ -1,10 +1,9 @@
-"""Grippers from URDF, contact-patch plugins and the gripper planner (issue 5).
+"""Grippers from URDF.
 
 :class:`Gripper` wraps a ``tw_gripper``: the URDF's joints, the derived parallel jaw (closing
 joint, the two pads and their contact faces, closing/approach axes, TCP, width range), link
 poses at an opening, and collision/distance queries against a :class:`thinwall.Mesh`.
-:func:`plugins` lists every contact plugin found (and every refused file); :func:`plan` ranks
-gripper poses on a stiffness map and returns :class:`thinwall.Grasps`.
+Contact plugins are in :mod:`thinwall.plugins`, the planner in :mod:`thinwall.planner`.
 """
 from __future__ import annotations
 
@@ -17,9 +16,7 @@ import numpy as np
 
 from . import _abi
 from ._abi import lib
-from .grasp import Grasps, grasps_from_set
-from .mesh import _Handle
-from .scores import _pointer, rank_options
+from ._handle import Handle, Wrapper
 from .units import parse_quantity
 
 JOINT_TYPES = ("fixed", "prismatic", "revolute", "continuous")
@@ -63,10 +60,10 @@ def _pose_array(pose) -> "c_double * 16":
     return (c_double * 16)(*pose.ravel())
 
 
-class Gripper:
+class Gripper(Wrapper):
     """A URDF gripper with its parallel-jaw abstraction (immutable)."""
 
-    def __init__(self, handle: _Handle, path: str):
+    def __init__(self, handle: Handle, path: str):
         self._handle = handle
         self.path = path
         info = _abi.out_struct(_abi.GripperInfo)
@@ -117,12 +114,7 @@ class Gripper:
         options.ignore_self_collision = 1 if ignore_self_collision else 0
         out = c_void_p()
         lib.tw_gripper_load(os.fsencode(path), byref(options), byref(out))
-        return cls(_Handle(out, lib.tw_gripper_release), os.fspath(path))
-
-    @property
-    def handle(self) -> c_void_p:
-        """The tw_gripper handle (borrowed)."""
-        return self._handle.pointer
+        return cls(Handle(out, lib.tw_gripper_release), os.fspath(path))
 
     @property
     def joints(self) -> list:
@@ -252,78 +244,3 @@ class Gripper:
         if self.ignored_links:
             lines.append(f"  ignored links (self-collision only): {', '.join(self.ignored_links)}")
         return "\n".join(lines)
-
-
-@dataclass(frozen=True)
-class PluginRecord:
-    """One file met by the plugin discovery: a loaded plugin or a refusal."""
-    path: str
-    name: str | None = None
-    description: str | None = None
-    abi_version: int | None = None
-    refusal: str | None = None
-
-    @property
-    def abi(self) -> str | None:
-        """The ABI version as 'major.minor'."""
-        return None if self.abi_version is None else f"{self.abi_version >> 16}.{self.abi_version & 0xffff}"
-
-
-def plugins(extra_paths=None) -> list:
-    """Every plugin file found (extra paths, the build's plugin folder, THINWALL_PLUGIN_PATH),
-    as :class:`PluginRecord` (``refusal`` set for files that were refused)."""
-    records = []
-
-    def found(_user, path, info, refusal):
-        if info:
-            i = info.contents
-            records.append(PluginRecord(path.decode(), i.name.decode(), i.description.decode(),
-                                        i.abi_version))
-        else:
-            records.append(PluginRecord(path.decode(), refusal=refusal.decode()))
-        return 0
-
-    if extra_paths and not isinstance(extra_paths, str):
-        extra_paths = ":".join(os.fspath(p) for p in extra_paths)
-    callback = _abi.PLUGIN_FOUND_FN(found)
-    lib.tw_plugins_discover(os.fsencode(extra_paths) if extra_paths else None, callback, None)
-    return records
-
-
-def plugin_folders() -> list:
-    """The folders searched for plugins, in order."""
-    text = c_char_p()
-    lib.tw_plugin_folders(byref(text))
-    return [p for p in (text.value or b"").decode().split(":") if p]
-
-
-def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8, seed=1,
-         contact_config=None, pregrasp_margin=0.01, approach_distance=0.05, approach_step=0.0,
-         contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, **options) -> Grasps:
-    """Ranked gripper poses on a stiffness map: each :class:`thinwall.Grasp` carries the root
-    pose (4x4, object frame), width, joint values by name, contacts, every score component,
-    deformation and provenance. ``contact`` is a plugin name or path (default flat_pad, or
-    point_tip for pads without area); ``contact_config`` a dict or JSON string of its settings;
-    ``ground``: the object stands on the plane through its lowest point along ``up`` and the
-    gripper may not reach below it; other keywords are the score/rank options of :func:`thinwall.rank_point_contacts`."""
-    struct = _abi.options(_abi.PlanOptions, lib.tw_plan_options_default)
-    struct.rank = rank_options(force, gripper.width_range[1], top, **options)
-    struct.approaches = int(approaches)
-    for name, value in (("pregrasp_margin", pregrasp_margin), ("approach_distance", approach_distance),
-                        ("approach_step", approach_step), ("contact_clearance", contact_clearance)):
-        setattr(struct, name, parse_quantity(value, "length") if isinstance(value, str) else float(value))
-    struct.seed = int(seed)
-    struct.max_pairs = int(max_pairs)
-    struct.threads = int(threads)
-    struct.ground = 1 if ground else 0
-    keep = []
-    if contact is not None:
-        keep.append(os.fsencode(contact))
-        struct.contact = keep[-1]
-    if contact_config is not None:
-        text = contact_config if isinstance(contact_config, str) else json.dumps(contact_config)
-        keep.append(text.encode())
-        struct.contact_config = keep[-1]
-    out = c_void_p()
-    lib.tw_plan(_pointer(smap), gripper.handle, byref(struct), _abi.PROGRESS_FN(), None, byref(out))
-    return grasps_from_set(out)

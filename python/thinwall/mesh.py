@@ -14,50 +14,16 @@ import numpy as np
 
 from . import _abi
 from ._abi import lib
+from ._handle import Handle, address, view
 from .units import parse_quantity
 
-_PINCH = {"normal": 0, "horizontal": 1, "auto": 2}
+# Pinch rules of tw_antipode_options.pinch by name (also used by Model).
+PINCH = {"normal": 0, "horizontal": 1, "auto": 2}
 _RULE_NAMES = ("none", "normal", "horizontal")
 # Option fields that hold a length or an angle accept strings with units ('3mm', '45deg').
 _KINDS = {"weld_tolerance": "length", "min_extent": "length", "max_extent": "length",
           "target_edge": "length", "feature_angle_deg": "angle", "scale": "number"}
 _OPTION_NAMES = tuple(name for name, _ in _abi.MeshOptions._fields_ if name != "struct_size")
-
-
-class _Handle:
-    """Owns (or borrows, keeping its owner alive) one C handle and frees it when unreachable."""
-
-    def __init__(self, pointer, release=None, owner=None):
-        self.pointer = c_void_p(pointer.value if isinstance(pointer, c_void_p) else pointer)
-        self._release = release
-        self._owner = owner
-
-    def __del__(self):
-        if self._release is not None and self.pointer:
-            self._release(self.pointer)
-            self.pointer = c_void_p()
-
-
-class _View:
-    """An __array_interface__ over library memory that keeps the memory's owner alive."""
-
-    def __init__(self, address, shape, typestr, owner):
-        self.__array_interface__ = {"data": (address, True), "shape": shape,
-                                    "typestr": typestr, "version": 3}
-        self._owner = owner
-
-
-def _address(pointer) -> int:
-    """The address a ctypes pointer holds (0 for NULL)."""
-    return ctypes.cast(pointer, c_void_p).value or 0
-
-
-def _view(address, shape, dtype, owner):
-    if int(np.prod(shape)) == 0 or not address:
-        empty = np.empty(shape, dtype=dtype)
-        empty.flags.writeable = False
-        return empty
-    return np.asarray(_View(address, shape, np.dtype(dtype).str, owner))
 
 
 def _mesh_options(options: dict) -> _abi.MeshOptions:
@@ -95,12 +61,12 @@ class Antipodes:
 class Neighbours:
     """Vertices within a radius of each vertex (itself first), as a CSR table of views."""
 
-    def __init__(self, handle: _Handle, vertex_count: int):
+    def __init__(self, handle: Handle, vertex_count: int):
         offsets = ctypes.POINTER(c_int64)()
         ids = ctypes.POINTER(c_int32)()
         lib.tw_neighbours_view(handle.pointer, byref(offsets), byref(ids))
-        self.offsets = _view(_address(offsets), (vertex_count + 1,), np.int64, handle)
-        self.ids = _view(_address(ids), (int(self.offsets[-1]),), np.int32, handle)
+        self.offsets = view(address(offsets), (vertex_count + 1,), np.int64, handle)
+        self.ids = view(address(ids), (int(self.offsets[-1]),), np.int32, handle)
 
     def __len__(self):
         return len(self.offsets) - 1
@@ -144,7 +110,7 @@ class Mesh:
         out = c_void_p()
         lib.tw_mesh_create(v.ctypes.data_as(_abi.c_double_p), len(v),
                            f.ctypes.data_as(_abi.c_int32_p), len(f), byref(struct), byref(out))
-        self._adopt(_Handle(out, lib.tw_mesh_release), "<arrays>")
+        self._adopt(Handle(out, lib.tw_mesh_release), "<arrays>")
 
     @classmethod
     def load(cls, path, scale=1.0, clean=True, target_edge=None, **options) -> "Mesh":
@@ -153,7 +119,7 @@ class Mesh:
         out = c_void_p()
         lib.tw_mesh_load(os.fsencode(path), byref(struct), byref(out))
         mesh = cls.__new__(cls)
-        mesh._adopt(_Handle(out, lib.tw_mesh_release), os.fspath(path))
+        mesh._adopt(Handle(out, lib.tw_mesh_release), os.fspath(path))
         return mesh
 
     @classmethod
@@ -161,10 +127,10 @@ class Mesh:
         """Wrap a C tw_mesh: owned handles are released with this object; a borrowed one keeps
         ``owner`` (the Python object owning the handle's owner) alive instead."""
         mesh = cls.__new__(cls)
-        mesh._adopt(_Handle(handle, lib.tw_mesh_release if owned else None, owner), source)
+        mesh._adopt(Handle(handle, lib.tw_mesh_release if owned else None, owner), source)
         return mesh
 
-    def _adopt(self, handle: _Handle, source: str):
+    def _adopt(self, handle: Handle, source: str):
         self._handle = handle
         self._source = source
         nv, nf = c_int32(), c_int32()
@@ -187,7 +153,7 @@ class Mesh:
     def _double_view(self, function, shape):
         pointer = _abi.c_double_p()
         function(self._handle.pointer, byref(pointer))
-        return _view(_address(pointer), shape, np.float64, self._handle)
+        return view(address(pointer), shape, np.float64, self._handle)
 
     @property
     def vertices(self) -> np.ndarray:
@@ -199,7 +165,7 @@ class Mesh:
         """(nf, 3) int32 vertex ids, counter-clockwise seen from outside (read-only view)."""
         pointer = _abi.c_int32_p()
         lib.tw_mesh_faces(self._handle.pointer, byref(pointer))
-        return _view(_address(pointer), (self.face_count, 3), np.int32, self._handle)
+        return view(address(pointer), (self.face_count, 3), np.int32, self._handle)
 
     @property
     def normals(self) -> np.ndarray:
@@ -242,9 +208,9 @@ class Mesh:
         """Antipode of every vertex by ray casts; pinch is 'normal', 'horizontal' or 'auto'."""
         struct = _abi.options(_abi.AntipodeOptions, lib.tw_antipode_options_default)
         if isinstance(pinch, str):
-            if pinch not in _PINCH:
-                raise ValueError(f"pinch must be one of {', '.join(_PINCH)}, got '{pinch}'")
-            pinch = _PINCH[pinch]
+            if pinch not in PINCH:
+                raise ValueError(f"pinch must be one of {', '.join(PINCH)}, got '{pinch}'")
+            pinch = PINCH[pinch]
         struct.pinch = pinch
         struct.up = (c_double * 3)(*[float(u) for u in up])
         struct.min_distance = min_distance
@@ -267,7 +233,7 @@ class Mesh:
         """Vertices within radius (metres, or a string like '1cm') of every vertex."""
         out = c_void_p()
         lib.tw_mesh_neighbours(self._handle.pointer, _length(radius), byref(out))
-        return Neighbours(_Handle(out, lib.tw_neighbours_release), self.vertex_count)
+        return Neighbours(Handle(out, lib.tw_neighbours_release), self.vertex_count)
 
     def remesh(self, edge=None, **options) -> "Mesh":
         """A new mesh remeshed isotropically to edges of about ``edge`` (default diagonal/60)."""

@@ -13,7 +13,8 @@ import numpy as np
 from . import _abi
 from ._abi import lib
 from ._progress import Progress
-from .mesh import _PINCH, Mesh, _Handle
+from ._handle import Handle, OnMesh
+from .mesh import PINCH, Mesh
 from .units import parse_quantity
 
 __all__ = ["Model", "materials"]
@@ -41,11 +42,11 @@ def _quantity(value, kind, name):
         raise TypeError(f"{name} must be a number or a string with a unit, got {value!r}") from None
 
 
-class Model:
+class Model(OnMesh):
     """A factored shell model of ``mesh`` (a :class:`thinwall.Mesh`).
 
     thickness: metres (float, '0.35mm', or a per-vertex array); E (Pa or '2.7GPa') and nu
-    override the material preset; fixture 'base' clamps the vertices within base_tolerance
+    override the material preset (material=None with E: a custom material); fixture 'base' clamps the vertices within base_tolerance
     (default 1e-3 of the height) of the lowest point along ``up``, 'free' removes rigid-body
     modes by inertia relief; pinch ('auto', 'normal', 'horizontal') chooses how each vertex's
     load partner is found; progress: True for a bar on stderr, or ``f(fraction, stage)``.
@@ -56,7 +57,9 @@ class Model:
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh must be a thinwall.Mesh, got {type(mesh).__name__}")
         o = _abi.options(_abi.ModelOptions, lib.tw_model_options_default)
-        material_name = str(material).encode()
+        if material is None and E is None:
+            raise ValueError("material=None means a custom material: give E (and nu)")
+        material_name = None if material is None else str(material).encode()
         o.material = material_name
         if E is not None:
             o.youngs_modulus = _quantity(E, "pressure", "E")
@@ -82,9 +85,9 @@ class Model:
         if len(up) != 3:
             raise ValueError(f"up must have three components, got {up!r}")
         o.up = (c_double * 3)(*up)
-        if pinch not in _PINCH:
-            raise ValueError(f"pinch must be one of {', '.join(_PINCH)}, got {pinch!r}")
-        o.antipodes.pinch = _PINCH[pinch]
+        if pinch not in PINCH:
+            raise ValueError(f"pinch must be one of {', '.join(PINCH)}, got {pinch!r}")
+        o.antipodes.pinch = PINCH[pinch]
         o.antipodes.up = (c_double * 3)(*up)
         if base_tolerance is not None:
             o.base_tolerance = _quantity(base_tolerance, "length", "base_tolerance")
@@ -92,22 +95,12 @@ class Model:
         out = c_void_p()
         with Progress(progress) as callback:
             lib.tw_model_create(mesh.handle, byref(o), callback.fn, None, byref(out))
-        self._handle = _Handle(out, lib.tw_model_release)
+        self._handle = Handle(out, lib.tw_model_release)
         self.material = str(material).lower() if E is None else "custom"
         self.fixture = fixture
         borrowed = c_void_p()
         lib.tw_model_mesh(self._handle.pointer, byref(borrowed))
         self._mesh = Mesh._from_handle(borrowed, owned=False, owner=self._handle, source=mesh._source)
-
-    @property
-    def handle(self) -> c_void_p:
-        """The C tw_model handle (valid while this object lives)."""
-        return self._handle.pointer
-
-    @property
-    def mesh(self) -> Mesh:
-        """The mesh the model lives on."""
-        return self._mesh
 
     @property
     def info(self) -> dict:

@@ -14,7 +14,7 @@ import numpy as np
 from . import _abi
 from ._abi import lib
 from .grasp import Grasps, grasps_from_set
-from .stiffness_map import StiffnessMap
+from .stiffness_map import map_handle
 from .units import parse_quantity
 
 MAP_NAMES = ("S_d", "S_n", "S_c", "S_h", "S_G")
@@ -79,16 +79,10 @@ def rank_options(force=10.0, max_width=0.085, top=20, **options) -> _abi.RankOpt
     return struct
 
 
-def _pointer(smap) -> c_void_p:
-    if not isinstance(smap, StiffnessMap):
-        raise TypeError(f"expected a thinwall.StiffnessMap, got {type(smap).__name__}")
-    return smap.handle
-
-
 def score_maps(smap, force=10.0, **weights) -> dict:
     """Per-vertex score maps ``{"S_d", "S_n", "S_c", "S_h", "S_G"}`` (numpy arrays, each in
     [0, 1]) of a stiffness map at grasp force ``force`` (N)."""
-    pointer = _pointer(smap)
+    pointer = map_handle(smap)
     struct = score_options(force, **weights)
     maps = {name: np.empty(len(smap.stiffness)) for name in MAP_NAMES}
     pointers = [m.ctypes.data_as(_abi.c_double_p) for m in maps.values()]
@@ -103,5 +97,5 @@ def rank_point_contacts(smap, force=10.0, max_width=0.085, top=20, **options) ->
     ``feasible_only=False`` (``mass`` kg, ``friction`` mu)."""
     struct = rank_options(force, max_width, top, **options)
     out = c_void_p()
-    lib.tw_rank_point_contacts(_pointer(smap), byref(struct), byref(out))
+    lib.tw_rank_point_contacts(map_handle(smap), byref(struct), byref(out))
     return grasps_from_set(out)

@@ -16,7 +16,8 @@ import numpy as np
 from . import _abi
 from ._abi import lib
 from ._progress import Progress
-from .mesh import Mesh, _address, _Handle, _view
+from ._handle import Handle, OnMesh, address, view
+from .mesh import Mesh
 from .units import parse_quantity
 
 PAIRED, SINGLE, CLAMPED = 1, 2, 4  # TW_MAP_* flags
@@ -27,10 +28,10 @@ def _force(value) -> float:
     return parse_quantity(value, "force") if isinstance(value, str) else float(value)
 
 
-class StiffnessMap:
+class StiffnessMap(OnMesh):
     """Per-vertex stiffness (N/m), displacements, partners and compliance blocks on a mesh."""
 
-    def __init__(self, handle: _Handle):
+    def __init__(self, handle: Handle):
         """Wraps an owned tw_stiffness_map handle (use compute, from_arrays or load)."""
         self._handle = handle
         mesh = c_void_p()
@@ -56,11 +57,10 @@ class StiffnessMap:
         options.block_size = int(block_size)
         options.threads = int(threads)
         out = c_void_p()
-        handle = model._handle
         with Progress(progress) as callback:
-            lib.tw_stiffness_map_compute(getattr(handle, "pointer", handle), byref(options),
+            lib.tw_stiffness_map_compute(model.handle, byref(options),
                                          callback.fn, None, byref(out))
-        return cls(_Handle(out, lib.tw_stiffness_map_release))
+        return cls(Handle(out, lib.tw_stiffness_map_release))
 
     @classmethod
     def from_arrays(cls, mesh: Mesh, stiffness, partner=None, force=10.0) -> "StiffnessMap":
@@ -80,38 +80,28 @@ class StiffnessMap:
         out = c_void_p()
         lib.tw_stiffness_map_from_arrays(mesh.handle, s.ctypes.data_as(_abi.c_double_p),
                                          p_pointer, _force(force), byref(out))
-        return cls(_Handle(out, lib.tw_stiffness_map_release))
+        return cls(Handle(out, lib.tw_stiffness_map_release))
 
     @classmethod
     def load(cls, path) -> "StiffnessMap":
         """Read a .twmap file (ParseError if damaged or foreign, MismatchError if inconsistent)."""
         out = c_void_p()
         lib.tw_stiffness_map_load(os.fsencode(path), byref(out))
-        return cls(_Handle(out, lib.tw_stiffness_map_release))
+        return cls(Handle(out, lib.tw_stiffness_map_release))
 
     def save(self, path) -> None:
         """Write a .twmap file (through a temporary file and a rename: never a half file)."""
         lib.tw_stiffness_map_save(self._handle.pointer, os.fsencode(path))
 
-    @property
-    def handle(self) -> c_void_p:
-        """The C tw_stiffness_map handle (valid while this object lives)."""
-        return self._handle.pointer
-
-    @property
-    def mesh(self) -> Mesh:
-        """The mesh the map lives on (after the model's cleaning and remeshing)."""
-        return self._mesh
-
     def _doubles(self, function, shape):
         pointer = _abi.c_double_p()
         function(self._handle.pointer, byref(pointer))
-        return _view(_address(pointer), shape, np.float64, self._handle)
+        return view(address(pointer), shape, np.float64, self._handle)
 
     def _ints(self, function):
         pointer = _abi.c_int32_p()
         function(self._handle.pointer, byref(pointer))
-        return _view(_address(pointer), (self._nv,), np.int32, self._handle)
+        return view(address(pointer), (self._nv,), np.int32, self._handle)
 
     @property
     def force(self) -> float:
@@ -195,3 +185,10 @@ class StiffnessMap:
 
 
 __all__ = ["StiffnessMap", "PAIRED", "SINGLE", "CLAMPED"]
+
+
+def map_handle(smap) -> c_void_p:
+    """The tw_stiffness_map handle of a :class:`StiffnessMap` (TypeError for anything else)."""
+    if not isinstance(smap, StiffnessMap):
+        raise TypeError(f"expected a thinwall.StiffnessMap, got {type(smap).__name__}")
+    return smap.handle

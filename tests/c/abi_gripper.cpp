@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -191,7 +192,8 @@ TEST(AbiGripper, RealGrippersWidthRangeMatchesPadGeometry) {
     EXPECT_STREQ(pad_of(g, 0).link, c.pad0) << c.urdf;
     EXPECT_NEAR(std::fabs(info.closing[0]) + std::fabs(info.closing[1]), 1.0, 1e-6) << c.urdf << ": horizontal closing axis";
     EXPECT_NEAR(info.approach[2], 1.0, 1e-6) << c.urdf;
-    EXPECT_NE(std::string(info.derivation).find("\"config\": null"), std::string::npos) << "no override used";
+    // JSON whitespace is not meaning: "config":null and "config": null are the same member.
+    EXPECT_TRUE(std::regex_search(info.derivation, std::regex("\"config\":\\s*null"))) << "no override used";
     tw_gripper_release(g);
   }
 }
@@ -244,6 +246,30 @@ TEST(AbiGripper, MalformedUrdfIsParseErrorNamingTheFile) {
                        "<child link=\"nowhere\"/></joint></robot>");
   EXPECT_EQ(tw_gripper_load(joint_to_nowhere.c_str(), nullptr, &g), TW_ERR_PARSE);
   EXPECT_NE(std::string(tw_last_error()).find("dangling.urdf"), std::string::npos) << tw_last_error();
+}
+
+// base/json.hpp's nesting limit: 100000 '[' in an override file are a parse error naming the
+// file and the nesting, not a stack overflow; malformed JSON names the file too.
+TEST(AbiGripper, DeeplyNestedOverrideIsParseErrorNotAStackOverflow) {
+  Scratch s;
+  const std::string urdf = source("grippers/parallel_pad/parallel_pad.urdf");
+  tw_gripper_options o;
+  tw_gripper_options_default(&o);
+  const std::string deep = s.write("deep.gripper.json", "{\"approach\": " + std::string(100000, '[') + "}");
+  o.config_path = deep.c_str();
+  tw_gripper g = nullptr;
+  EXPECT_EQ(tw_gripper_load(urdf.c_str(), &o, &g), TW_ERR_PARSE);
+  EXPECT_EQ(g, nullptr);
+  EXPECT_NE(std::string(tw_last_error()).find("deep.gripper.json"), std::string::npos) << tw_last_error();
+  EXPECT_NE(std::string(tw_last_error()).find("nesting"), std::string::npos) << tw_last_error();
+  const std::string broken = s.write("broken.gripper.json", "{\"approach\": [0, 0, 1}");
+  o.config_path = broken.c_str();
+  EXPECT_EQ(tw_gripper_load(urdf.c_str(), &o, &g), TW_ERR_PARSE);
+  EXPECT_NE(std::string(tw_last_error()).find("broken.gripper.json"), std::string::npos) << tw_last_error();
+  const std::string fine = s.write("fine.gripper.json", "{\"approach\": [0, 0, 1]}");
+  o.config_path = fine.c_str();
+  ASSERT_EQ(tw_gripper_load(urdf.c_str(), &o, &g), TW_OK) << tw_last_error();
+  tw_gripper_release(g);
 }
 
 TEST(AbiGripper, MissingMeshIsIoErrorNamingTheMesh) {

@@ -1,5 +1,6 @@
 // The scores and grasps ABI (thinwall.h "Scores", "Grasps"): argument checks, struct_size
 // handling, handle ownership, on a closed cylinder map made from arrays.
+#include <climits>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -82,6 +83,27 @@ TEST(AbiScores, MapsAcceptNullOutputsAndCheckOptions) {
   EXPECT_NE(std::string(tw_last_error()).find("delta_max"), std::string::npos) << tw_last_error();
   EXPECT_EQ(tw_score_maps(nullptr, nullptr, sd.data(), nullptr, nullptr, nullptr, nullptr), TW_ERR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(tw_last_error()).find("map"), std::string::npos);
+}
+
+// The thread rule (base/parallel.hpp): a request beyond the machine is clamped to its cores, so
+// 2^31-1 threads neither crash TBB nor change a single value against one thread.
+TEST(AbiScores, HugeThreadCountIsClampedAndGivesTheSameMaps) {
+  CylinderMap c;
+  ASSERT_TRUE(c.map);
+  tw_score_options o;
+  tw_score_options_default(&o);
+  o.threads = 1;
+  std::vector<double> one(c.nv), huge(c.nv);
+  ASSERT_EQ(tw_score_maps(c.map, &o, nullptr, nullptr, nullptr, nullptr, one.data()), TW_OK) << tw_last_error();
+  o.threads = INT_MAX;
+  ASSERT_EQ(tw_score_maps(c.map, &o, nullptr, nullptr, nullptr, nullptr, huge.data()), TW_OK) << tw_last_error();
+  for (int k = 0; k < c.nv; ++k) EXPECT_EQ(one[k], huge[k]) << "vertex " << k;
+  tw_rank_options r;
+  tw_rank_options_default(&r);
+  r.scores.threads = INT_MAX;
+  tw_grasp_set set = nullptr;
+  ASSERT_EQ(tw_rank_point_contacts(c.map, &r, &set), TW_OK) << tw_last_error();
+  tw_grasp_set_release(set);
 }
 
 TEST(AbiScores, GraspSetAccessors) {

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <climits>
 #include <random>
 #include <thread>
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 
+#include "base/parallel.hpp"
 #include "fem/cholesky.hpp"
 
 using tw::fem::LowerCsc;
@@ -191,6 +193,73 @@ TEST(Cholesky, TreeParallelFactorizationMatchesTheSerialOne) {
   EXPECT_LT((a * x2 - b).norm() / b.norm(), 1e-12);
   EXPECT_LT((x2 - x1).norm() / x1.norm(), 1e-12);
   EXPECT_EQ(serial.factor_nonzeros(), parallel.factor_nonzeros());
+}
+
+TEST(Cholesky, HugeThreadCountIsClampedToTheMachine) {
+  // base/parallel.hpp's rule: 2^31-1 threads become the machine's cores, with the same factor.
+  EXPECT_EQ(tw::resolve_threads(INT_MAX), tw::resolve_threads(0));
+  EXPECT_GE(tw::resolve_threads(1), 1);
+  std::mt19937 rng(17);
+  const Eigen::SparseMatrix<double> a = shell_like(30, 20, rng, nullptr);
+  const SparseCholesky serial(lower_of(a), {}, 1), huge(lower_of(a), {}, INT_MAX);
+  const int n = serial.size();
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n);
+  Eigen::VectorXd x1(n), x2(n);
+  serial.solve(b.data(), 1, x1.data());
+  huge.solve(b.data(), 1, x2.data());
+  EXPECT_LT((x2 - x1).norm() / x1.norm(), 1e-12);
+}
+
+TEST(Cholesky, RefactorOnTheSameAnalysisMatchesAFreshFactorization) {
+  // New values on the analysed pattern (3 A + I): solves agree with a fresh factorization of
+  // 3 A + I to 1e-12 relative and selected inverse entries to 1e-10 of the largest entry (the
+  // bound of the selected-inversion tests: on two threads the shared supernodes sum their
+  // updates in a varying order), on one and two threads.
+  std::mt19937 rng(23);
+  Pairs pairs;
+  const Eigen::SparseMatrix<double> a = shell_like(30, 20, rng, &pairs);
+  Eigen::SparseMatrix<double> a2 = 3.0 * a;
+  for (int i = 0; i < a2.rows(); ++i) a2.coeffRef(i, i) += 1.0;
+  const LowerCsc l2 = lower_of(a2);
+  for (int threads : {1, 2}) {
+    SparseCholesky reused(lower_of(a), pairs, threads);
+    reused.refactor(l2, threads);
+    const SparseCholesky fresh(l2, pairs, threads);
+    EXPECT_EQ(reused.factor_nonzeros(), fresh.factor_nonzeros());
+    const int n = fresh.size(), k = 3;
+    const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, k);
+    Eigen::MatrixXd x1(n, k), x2(n, k);
+    reused.solve(b.data(), k, x1.data());
+    fresh.solve(b.data(), k, x2.data());
+    EXPECT_LT((a2 * x1 - b).norm() / b.norm(), 1e-12) << threads << " threads";
+    EXPECT_LT((x1 - x2).norm() / x2.norm(), 1e-12) << threads << " threads";
+    const std::vector<double> z1 = reused.inverse_entries(pairs, threads), z2 = fresh.inverse_entries(pairs, threads);
+    ASSERT_EQ(z1.size(), z2.size());
+    double scale = 0, worst = 0;
+    for (size_t e = 0; e < z1.size(); ++e) scale = std::max(scale, std::abs(z2[e]));
+    for (size_t e = 0; e < z1.size(); ++e) worst = std::max(worst, std::abs(z1[e] - z2[e]) / scale);
+    EXPECT_LT(worst, 1e-10) << threads << " threads";
+  }
+}
+
+TEST(Cholesky, RefactorRefusesAnotherPatternAndRecoversFromAFailedOne) {
+  std::mt19937 rng(29);
+  const Eigen::SparseMatrix<double> a = shell_like(12, 10, rng, nullptr);
+  SparseCholesky f(lower_of(a), {}, 1);
+  LowerCsc other = lower_of(a);
+  other.rowind.pop_back();  // one entry fewer: not the analysed pattern
+  other.values.pop_back();
+  other.colptr.back() -= 1;
+  EXPECT_THROW(f.refactor(other, 1), tw::Error);
+  LowerCsc negative = lower_of(a);
+  for (double& v : negative.values) v = -v;
+  EXPECT_THROW(f.refactor(negative, 1), tw::fem::NotPositiveDefinite);
+  std::vector<double> b(f.size(), 1.0), x(f.size());
+  EXPECT_THROW(f.solve(b.data(), 1, x.data()), tw::Error);  // no valid factor after the failure
+  f.refactor(lower_of(a), 1);
+  f.solve(b.data(), 1, x.data());
+  const Eigen::Map<Eigen::VectorXd> xv(x.data(), f.size()), bv(b.data(), f.size());
+  EXPECT_LT((a * xv - bv).norm() / bv.norm(), 1e-12);
 }
 
 TEST(Cholesky, MultiRightHandSideSolveIsAccurateAndThreadSafe) {

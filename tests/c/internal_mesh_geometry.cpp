@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "internal_mesh_shapes.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"

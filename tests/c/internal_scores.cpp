@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "grasp/point_contacts.hpp"
+#include "capi/option_checks.hpp"
 #include "score/scores.hpp"
 
 namespace {
@@ -275,7 +276,7 @@ TEST(Scores, BadOptionsAreRefusedByName) {
   tw_score_options o = defaults();
   o.radius = -1;
   try {
-    tw::score::validate(o, "test");
+    tw::capi::check_score_options(o, "test");
     FAIL() << "a negative radius was accepted";
   } catch (const tw::Error& e) {
     EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT);
@@ -283,10 +284,10 @@ TEST(Scores, BadOptionsAreRefusedByName) {
   }
   o = defaults();
   o.up[2] = 0;
-  EXPECT_THROW(tw::score::validate(o, "test"), tw::Error);
+  EXPECT_THROW(tw::capi::check_score_options(o, "test"), tw::Error);
   o = defaults();
   o.delta_max = std::nan("");
-  EXPECT_THROW(tw::score::validate(o, "test"), tw::Error);
+  EXPECT_THROW(tw::capi::check_score_options(o, "test"), tw::Error);
 }
 
 // A closed, lumpy object: a cylinder whose radius varies with height and angle, with stiffness

@@ -127,3 +127,13 @@ def test_stiffness_map_entries_equal_the_paired_direct_solve(cylinder, fixture):
         u = model.solve([x, y], [-10.0 * n[x], -10.0 * n[y]])
         assert smap.stiffness[x] == pytest.approx(10.0 / np.linalg.norm(u[x]), rel=1e-8)
         np.testing.assert_allclose(smap.displacement[x], u[x], rtol=0, atol=1e-8 * np.linalg.norm(u[x]))
+
+
+def test_material_none_with_E_is_a_custom_material(cylinder):
+    mesh, thickness = cylinder
+    m = thinwall.Model(mesh, material=None, thickness=thickness, E="2GPa", nu=0.3)
+    assert m.material == "custom"
+    assert m.info["youngs_modulus"] == pytest.approx(2e9)
+    assert m.info["poisson_ratio"] == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="custom material"):
+        thinwall.Model(mesh, material=None, thickness=thickness)

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "base/json.hpp"
 #include "capi/gripper_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
@@ -43,25 +44,17 @@ void check_width(const gripper::Gripper& g, double width, const char* function) 
                                              ", " + std::to_string(g.width_max) + "] m");
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return out + "\"";
-}
-
 void copy3(const Eigen::Vector3d& v, double* out) { std::copy(v.data(), v.data() + 3, out); }
 
 }  // namespace
 
 extern "C" {
 
-TW_API void tw_gripper_options_default(tw_gripper_options* options) {
-  if (!options) return;
-  *options = tw_gripper_options{};
-  options->struct_size = sizeof(tw_gripper_options);
-  options->config_path = nullptr;
-  options->package_path = nullptr;
-  options->ignore_self_collision = 1;
+TW_API void tw_gripper_options_default(tw_gripper_options* o) {
+  if (!tw::capi::clear_options(o)) return;
+  o->config_path = nullptr;
+  o->package_path = nullptr;
+  o->ignore_self_collision = 1;
 }
 
 TW_API tw_status tw_gripper_load(const char* urdf_path, const tw_gripper_options* options, tw_gripper* out) {
@@ -83,9 +76,9 @@ TW_API tw_status tw_gripper_load(const char* urdf_path, const tw_gripper_options
     handle->gripper = gripper::load_gripper(urdf_path, go);
     handle->collision = std::make_shared<gripper::GripperCollision>(*handle->gripper->model);
     const auto& d = handle->gripper->derivation;
-    handle->derivation_json = "{\"closing\": " + quoted(d.closing) + ", \"pads\": " + quoted(d.pads) +
-                              ", \"axes\": " + quoted(d.axes) + ", \"config\": " +
-                              (handle->gripper->config_path.empty() ? "null" : quoted(handle->gripper->config_path)) + "}";
+    const std::string& config = handle->gripper->config_path;
+    handle->derivation_json = json::dump({{"closing", d.closing}, {"pads", d.pads}, {"axes", d.axes},
+                                          {"config", config.empty() ? json::Json() : json::Json(config)}});
     *out = handle.release();
   });
 }

@@ -6,7 +6,7 @@
 #include <new>
 #include <string>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "thinwall/thinwall.h"
 
 namespace tw::capi {

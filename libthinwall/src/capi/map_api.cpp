@@ -37,7 +37,7 @@ tw_status view(tw_stiffness_map map, const T** out, const char* function, Get ge
   });
 }
 
-// A map from per-vertex stiffness values: u = -(F / s) n, G = (1 / s) n n^T (+inf = clamped).
+// Checks per-vertex stiffness values and partners, then builds the map (fem::map_from_stiffness).
 tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* stiffness, const int32_t* partner,
                                          double force) {
   const char* fn = "tw_stiffness_map_from_arrays";
@@ -52,37 +52,9 @@ tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* 
                                                std::to_string(partner[v]) + " must be -1 or another vertex of the " +
                                                std::to_string(nv) + "-vertex mesh");
   }
-  auto map = std::make_shared<tw::fem::StiffnessMap>();
-  map->mesh = mesh;
-  map->force = force;
-  map->stiffness.assign(stiffness, stiffness + nv);
-  map->displacement.assign(3 * size_t(nv), 0.0);
-  map->partner_displacement.assign(3 * size_t(nv), 0.0);
-  map->partner.assign(nv, -1);
-  if (partner) map->partner.assign(partner, partner + nv);
-  map->rule.assign(nv, TW_ANTIPODE_NONE);
-  map->flags.assign(nv, 0);
-  map->compliance.assign(9 * size_t(nv), 0.0);
-  for (int32_t v = 0; v < nv; ++v) {
-    const Eigen::Vector3d n = mesh->normals.row(v).transpose();
-    if (std::isinf(stiffness[v])) {
-      map->flags[v] = TW_MAP_CLAMPED;
-      continue;
-    }
-    map->flags[v] = map->partner[v] >= 0 ? TW_MAP_PAIRED : TW_MAP_SINGLE;
-    const Eigen::Vector3d u = -(force / stiffness[v]) * n;
-    Eigen::Map<Eigen::Vector3d>(map->displacement.data() + 3 * size_t(v)) = u;
-    Eigen::Map<Eigen::Matrix3d>(map->compliance.data() + 9 * size_t(v)) = (n * n.transpose()) / stiffness[v];
-    const int32_t y = map->partner[v];
-    if (y >= 0 && std::isfinite(stiffness[y]))
-      Eigen::Map<Eigen::Vector3d>(map->partner_displacement.data() + 3 * size_t(v)) =
-          -(force / stiffness[y]) * mesh->normals.row(y).transpose();
-  }
-  char force_text[32];
-  std::snprintf(force_text, sizeof force_text, "%.17g", force);
-  map->provenance_json = std::string("{\"source\":\"arrays\",\"mesh_hash\":\"") + mesh->hash +
-                         "\",\"library_version\":\"" + TW_LIBRARY_VERSION + "\",\"force\":" + force_text + "}";
-  return map;
+  return tw::fem::map_from_stiffness(mesh, std::vector<double>(stiffness, stiffness + nv),
+                                     partner ? std::vector<int32_t>(partner, partner + nv) : std::vector<int32_t>(),
+                                     force);
 }
 
 }  // namespace
@@ -90,9 +62,7 @@ tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* 
 extern "C" {
 
 TW_API void tw_stiffness_options_default(tw_stiffness_options* o) {
-  if (!o) return;
-  std::memset(static_cast<void*>(o), 0, sizeof *o);
-  o->struct_size = sizeof *o;
+  if (!tw::capi::clear_options(o)) return;
   o->force = 10.0;
   o->method = TW_MAP_AUTO;
   o->block_size = 32;

@@ -64,22 +64,18 @@ TW_API tw_status tw_material_preset(const char* name, double* youngs_modulus, do
 
 TW_API const char* tw_material_names(void) { return tw::fem::material_names(); }
 
-TW_API void tw_model_options_default(tw_model_options* options) {
-  if (!options) return;
-  *options = tw_model_options{};
-  options->struct_size = sizeof(tw_model_options);
-  options->material = "pet";
-  options->youngs_modulus = 0;
-  options->poisson_ratio = -1;
-  options->thickness = 3.5e-4;
-  options->thickness_field = nullptr;
-  options->fixture = TW_FIXTURE_BASE;
-  options->up[0] = 0;
-  options->up[1] = 0;
-  options->up[2] = 1;
-  options->base_tolerance = 0;
-  tw_antipode_options_default(&options->antipodes);
-  options->threads = 0;
+TW_API void tw_model_options_default(tw_model_options* o) {
+  if (!tw::capi::clear_options(o)) return;
+  o->material = "pet";
+  o->youngs_modulus = 0;
+  o->poisson_ratio = -1;
+  o->thickness = 3.5e-4;
+  o->thickness_field = nullptr;
+  o->fixture = TW_FIXTURE_BASE;
+  o->up[0] = 0, o->up[1] = 0, o->up[2] = 1;
+  o->base_tolerance = 0;
+  tw_antipode_options_default(&o->antipodes);
+  o->threads = 0;
 }
 
 TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, tw_progress_fn progress, void* user,

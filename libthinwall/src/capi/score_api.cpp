@@ -6,6 +6,7 @@
 
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/option_checks.hpp"
 #include "grasp/point_contacts.hpp"
 #include "score/scores.hpp"
 
@@ -45,7 +46,7 @@ TW_API tw_status tw_score_maps(tw_stiffness_map map, const tw_score_options* opt
   return guard([&] {
     require(map, "tw_score_maps", "map");
     const tw_score_options o = tw::capi::read_options(options, tw_score_options_default, "tw_score_maps");
-    tw::score::validate(o, "tw_score_maps");
+    tw::capi::check_score_options(o, "tw_score_maps");
     const tw::score::ScoreMaps maps = tw::score::score_maps(*map->map, o);
     const std::pair<const std::vector<double>*, double*> outputs[] = {
         {&maps.S_d, S_d}, {&maps.S_n, S_n}, {&maps.S_c, S_c}, {&maps.S_h, S_h}, {&maps.S_G, S_G}};
@@ -71,6 +72,7 @@ TW_API tw_status tw_rank_point_contacts(tw_stiffness_map map, const tw_rank_opti
     tw_rank_options o = tw::capi::read_options(options, tw_rank_options_default, "tw_rank_point_contacts");
     if (options && options->struct_size >= offsetof(tw_rank_options, scores) + sizeof(tw_score_options))
       o.scores = tw::capi::read_options(&options->scores, tw_score_options_default, "tw_rank_point_contacts");
+    tw::capi::check_rank_options(o, "tw_rank_point_contacts");
     auto set = std::make_shared<const tw::grasp::GraspSet>(tw::grasp::rank_point_contacts(*map->map, o));
     *out = new tw_grasp_set_s(std::move(set));
   });

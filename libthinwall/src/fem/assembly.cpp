@@ -7,10 +7,9 @@
 #include <string>
 
 #include <Eigen/Geometry>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 
 namespace tw::fem {
 
@@ -133,7 +132,6 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
   };
 
   const int workers = resolve_threads(threads);
-  tbb::task_arena arena(workers);
   // Column vertices are split into ranges of about equal nonzeros, one per worker, so the
   // scatter of a chunk of element matrices runs in parallel without two writers on an entry.
   std::vector<int32_t> split{0};
@@ -152,8 +150,7 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
   std::vector<char> flat(ke.size());
   for (Eigen::Index first = 0; first < nf; first += chunk) {
     const Eigen::Index count = std::min(chunk, nf - first);
-    arena.execute([&] {
-      tbb::parallel_for(Eigen::Index(0), count, [&](Eigen::Index e) {
+    parallel_for(Eigen::Index(0), count, workers, [&](Eigen::Index e) {
         const Eigen::Index f = first + e;
         const double t = (thickness[faces(f, 0)] + thickness[faces(f, 1)] + thickness[faces(f, 2)]) / 3;
         try {
@@ -163,7 +160,6 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
         } catch (const Error&) {
           flat[e] = 1;
         }
-      });
     });
     for (Eigen::Index e = 0; e < count; ++e)
       if (flat[e]) {
@@ -172,15 +168,13 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
                                      std::to_string(faces(f, 0)) + ", " + std::to_string(faces(f, 1)) + ", " +
                                      std::to_string(faces(f, 2)) + ") has no area");
       }
-    arena.execute([&] {
-      tbb::parallel_for(0, parts, [&](int part) {
-        for (Eigen::Index e = 0; e < count; ++e)
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-              const int32_t v = faces(first + e, i), w = faces(first + e, j);
-              if (v <= w && v >= split[part] && v < split[part + 1]) scatter(ke[e], i, j, v, w);
-            }
-      });
+    parallel_for(0, parts, workers, [&](int part) {
+      for (Eigen::Index e = 0; e < count; ++e)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            const int32_t v = faces(first + e, i), w = faces(first + e, j);
+            if (v <= w && v >= split[part] && v < split[part + 1]) scatter(ke[e], i, j, v, w);
+          }
     });
   }
   if (any_pinned) {

@@ -1,6 +1,8 @@
-// Sparse Cholesky factorization of an SPD matrix (CHOLMOD's supernodal analysis with METIS
-// ordering, our tree-parallel numeric factorization in CHOLMOD's layout) with
-// multi-right-hand-side solves and selected inversion on the factor.
+// Sparse Cholesky factorization of an SPD matrix: a symbolic analysis made once
+// (cholesky_analysis.cpp: CHOLMOD's supernodal analysis with METIS ordering), our tree-parallel
+// numeric factorization in CHOLMOD's layout, repeatable with new values on the same analysis
+// (cholesky_numeric.cpp), multi-right-hand-side solves (cholesky_solve.cpp) and selected inversion
+// on the factor (cholesky_selinv.cpp).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -9,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw::fem {
 
@@ -37,29 +39,6 @@ class NotPositiveDefinite : public Error {
 // exception it throws (e.g. cancellation) stops the computation and propagates.
 using FractionProgress = std::function<void(double)>;
 
-// Sets the number of BLAS (OpenBLAS) threads for the scope's lifetime: 1 inside regions that run
-// their own threads, so the two levels do not oversubscribe the cores.
-class BlasThreads {
- public:
-  explicit BlasThreads(int threads);
-  ~BlasThreads();
-  BlasThreads(const BlasThreads&) = delete;
-  BlasThreads& operator=(const BlasThreads&) = delete;
-
- private:
-  int previous_;
-};
-
-// Number of worker threads for a request: threads > 0 as given, 0 = all cores.
-int resolve_threads(int threads);
-
-// Runs work(on_caller, stop) on `threads` threads, the calling thread being one of them
-// (on_caller true there); work should return soon after stop turns true. While the others
-// finish, poll() runs on the caller every few milliseconds (progress, cancellation). The first
-// exception thrown by work or poll sets stop and is rethrown once every thread has joined.
-void run_on_threads(int threads, const std::function<void(bool on_caller, const std::atomic<bool>& stop)>& work,
-                    const std::function<void()>& poll);
-
 class SparseCholesky {
  public:
   // Analyzes and factors A. Every (i, j) of extra_pattern is added as a structural zero before
@@ -70,6 +49,13 @@ class SparseCholesky {
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  // Factors new values on the analysed pattern without analysing again (a Newton step, a new
+  // material): a must have exactly the colptr and rowind the analysis was made for (else
+  // TW_ERR_INVALID_ARGUMENT). Throws NotPositiveDefinite like the constructor; after a failed
+  // refactor, solves and inverse_entries throw until a refactor succeeds. Not to be called while
+  // another thread solves with this factor.
+  void refactor(const LowerCsc& a, int threads);
 
   int32_t size() const;
   int64_t factor_nonzeros() const;

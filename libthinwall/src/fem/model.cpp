@@ -12,7 +12,9 @@
 
 #include <Eigen/Geometry>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "base/parallel.hpp"
 #include "fem/assembly.hpp"
 #include "mesh/raycast.hpp"
 
@@ -177,29 +179,30 @@ void check_pieces(const Mesh& mesh, const Model& model, int fixture) {
                                        "or use the free fixture on each piece)");
 }
 
-std::string json_vector(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return s.str();
-}
-
 std::string provenance(const Model& m, const tw_model_options& o, double base_tolerance) {
   static const char* pinch_names[] = {"normal", "horizontal", "auto"};
   const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());
-  std::ostringstream s;
-  s.precision(17);
-  s << "{\"library_version\": \"" << TW_LIBRARY_VERSION << "\", \"mesh_hash\": \"" << m.mesh->hash
-    << "\", \"material\": \"" << m.material.name << "\", \"youngs_modulus\": " << m.material.youngs_modulus
-    << ", \"poisson_ratio\": " << m.material.poisson_ratio << ", \"thickness_min\": " << *range.first
-    << ", \"thickness_max\": " << *range.second << ", \"thickness_hash\": \"" << field_hash(m.thickness)
-    << "\", \"fixture\": \"" << (m.fixture == TW_FIXTURE_FREE ? "free" : "base") << "\", \"up\": " << json_vector(m.up)
-    << ", \"base_tolerance\": " << base_tolerance << ", \"antipodes\": {\"pinch\": \""
-    << (o.antipodes.pinch >= 0 && o.antipodes.pinch <= 2 ? pinch_names[o.antipodes.pinch] : "?")
-    << "\", \"up\": " << json_vector(Eigen::Vector3d(o.antipodes.up[0], o.antipodes.up[1], o.antipodes.up[2]))
-    << ", \"min_distance\": " << o.antipodes.min_distance << ", \"max_angle_deg\": " << o.antipodes.max_angle_deg
-    << "}, \"element\": \"DKT + ANDES membrane (beta0 " << shell_drilling_beta0 << ")\"}";
-  return s.str();
+  std::ostringstream element;
+  element.precision(17);
+  element << "DKT + ANDES membrane (beta0 " << shell_drilling_beta0 << ")";
+  json::Json p;
+  p["library_version"] = TW_LIBRARY_VERSION;
+  p["mesh_hash"] = m.mesh->hash;
+  p["material"] = m.material.name;
+  p["youngs_modulus"] = m.material.youngs_modulus;
+  p["poisson_ratio"] = m.material.poisson_ratio;
+  p["thickness_min"] = *range.first;
+  p["thickness_max"] = *range.second;
+  p["thickness_hash"] = field_hash(m.thickness);
+  p["fixture"] = m.fixture == TW_FIXTURE_FREE ? "free" : "base";
+  p["up"] = {m.up.x(), m.up.y(), m.up.z()};
+  p["base_tolerance"] = base_tolerance;
+  p["antipodes"] = {{"pinch", o.antipodes.pinch >= 0 && o.antipodes.pinch <= 2 ? pinch_names[o.antipodes.pinch] : "?"},
+                    {"up", {o.antipodes.up[0], o.antipodes.up[1], o.antipodes.up[2]}},
+                    {"min_distance", o.antipodes.min_distance},
+                    {"max_angle_deg", o.antipodes.max_angle_deg}};
+  p["element"] = element.str();
+  return json::dump(p);
 }
 
 // Inertia relief data of the free fixture: masses, centre, A^-1, six solves for Q, B.
@@ -310,7 +313,7 @@ ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn pro
   report_progress(progress, user, 0.0, "model: antipodes");
   m.partner.assign(nv, -1);
   m.rule.assign(nv, TW_ANTIPODE_NONE);
-  compute_antipodes(surface, o.antipodes, m.partner.data(), nullptr, nullptr, m.rule.data());
+  compute_antipodes(surface, o.antipodes, m.partner.data(), nullptr, nullptr, m.rule.data(), threads);
   std::vector<std::pair<int32_t, int32_t>> extra;
   for (int32_t v = 0; v < nv; ++v) {
     const int32_t p = m.partner[v];

@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw::fem {
 namespace {

@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "base/parallel.hpp"
 
 namespace tw::fem {
 
@@ -131,15 +133,13 @@ Blocks blocks_by_blocked_solves(const Model& model, int threads, int block_size,
 
 // The model's provenance JSON object with the map's force and method appended.
 std::string provenance_of(const Model& model, double force, int method, int block_size) {
-  char extra[160];
-  std::snprintf(extra, sizeof extra, "\"force\":%.17g,\"method\":\"%s\"%s", force, method_name(method),
-                method == TW_MAP_BLOCKED_SOLVES ? (",\"block_size\":" + std::to_string(block_size)).c_str() : "");
-  std::string base = model.provenance_json;
-  while (!base.empty() && std::isspace(static_cast<unsigned char>(base.back()))) base.pop_back();
-  if (base.size() < 2 || base.front() != '{' || base.back() != '}') return std::string("{") + extra + "}";
-  base.pop_back();
-  const bool empty = base.find_first_not_of(" \t\r\n", 1) == std::string::npos;
-  return base + (empty ? "" : ",") + extra + "}";
+  json::Json p = model.provenance_json.empty() ? json::Json::object()
+                                               : json::parse(model.provenance_json, "model provenance");
+  if (!p.is_object()) p = json::Json::object();
+  p["force"] = force;
+  p["method"] = method_name(method);
+  if (method == TW_MAP_BLOCKED_SOLVES) p["block_size"] = block_size;
+  return json::dump(p);
 }
 
 }  // namespace
@@ -213,6 +213,44 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_opt
   }
   map->provenance_json = provenance_of(model, force, method, options.block_size);
   report_progress(progress, user, 1.0, "stiffness map: done");
+  return map;
+}
+
+StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
+                                   const std::vector<int32_t>& partner, double force) {
+  const int32_t nv = mesh->vertex_count();
+  auto map = std::make_shared<StiffnessMap>();
+  map->mesh = mesh;
+  map->force = force;
+  map->stiffness = stiffness;
+  map->displacement.assign(3 * size_t(nv), 0.0);
+  map->partner_displacement.assign(3 * size_t(nv), 0.0);
+  map->partner.assign(nv, -1);
+  if (!partner.empty()) map->partner = partner;
+  map->rule.assign(nv, TW_ANTIPODE_NONE);
+  map->flags.assign(nv, 0);
+  map->compliance.assign(9 * size_t(nv), 0.0);
+  for (int32_t v = 0; v < nv; ++v) {
+    const Eigen::Vector3d n = mesh->normals.row(v).transpose();
+    if (std::isinf(stiffness[v])) {
+      map->flags[v] = TW_MAP_CLAMPED;
+      continue;
+    }
+    map->flags[v] = map->partner[v] >= 0 ? TW_MAP_PAIRED : TW_MAP_SINGLE;
+    const Eigen::Vector3d u = -(force / stiffness[v]) * n;
+    Eigen::Map<Eigen::Vector3d>(map->displacement.data() + 3 * size_t(v)) = u;
+    Eigen::Map<Eigen::Matrix3d>(map->compliance.data() + 9 * size_t(v)) = (n * n.transpose()) / stiffness[v];
+    const int32_t y = map->partner[v];
+    if (y >= 0 && std::isfinite(stiffness[y]))
+      Eigen::Map<Eigen::Vector3d>(map->partner_displacement.data() + 3 * size_t(v)) =
+          -(force / stiffness[y]) * mesh->normals.row(y).transpose();
+  }
+  json::Json p;
+  p["source"] = "arrays";
+  p["mesh_hash"] = mesh->hash;
+  p["library_version"] = TW_LIBRARY_VERSION;
+  p["force"] = force;
+  map->provenance_json = json::dump(p);
   return map;
 }
 

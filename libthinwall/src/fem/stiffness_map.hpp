@@ -30,4 +30,9 @@ using StiffnessMapPtr = std::shared_ptr<const StiffnessMap>;
 StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_options& options,
                                       tw_progress_fn progress, void* user);
 
+// A map from per-vertex stiffness s (N/m, checked by the caller: > 0, +inf = clamped) and
+// partners (empty = none): u = -(F / s) n, G = (1 / s) n n^T, e.g. from an external FEM result.
+StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
+                                   const std::vector<int32_t>& partner, double force);
+
 }  // namespace tw::fem

@@ -7,12 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
-#include <sstream>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "base/parallel.hpp"
 #include "grasp/point_contacts.hpp"
 #include "mesh/neighbours.hpp"
 #include "plugin/registry.hpp"
@@ -26,17 +25,25 @@ using gripper::Pose;
 // Largest offset (m) of a partner vertex from the normals' line for the mean-normal closing axis.
 constexpr double kObliquePartner = 0.003;
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return out + "\"";
+// The plan's provenance: inputs, options and counts, with the point-contact ranking's inside.
+json::Json provenance(const Mesh& mesh, const gripper::Gripper& gripper, const plugin::ContactModel& contact,
+                      const std::string& contact_config, const tw_plan_options& o, double step, const PlanStats& stats,
+                      size_t kept, const std::string& point_contacts) {
+  const json::Json config = gripper.config_path.empty() ? json::Json() : json::Json(gripper.config_path);
+  return {{"planner", "gripper"}, {"library_version", tw_version_string()}, {"mesh_hash", mesh.hash},
+          {"gripper", {{"name", gripper.model->name}, {"urdf", gripper.model->source}, {"config", config},
+                       {"width_min", gripper.width_min}, {"width_max", gripper.width_max}}},
+          {"contact_model", {{"name", contact.library().name()}, {"path", contact.library().path()},
+                             {"abi_version", contact.library().table().abi_version}, {"config", contact_config}}},
+          {"seed", o.seed}, {"approaches", o.approaches}, {"pregrasp_margin", o.pregrasp_margin},
+          {"approach_distance", o.approach_distance}, {"approach_step", step},
+          {"contact_clearance", o.contact_clearance}, {"max_pairs", o.max_pairs}, {"pairs", stats.pairs},
+          {"pairs_evaluated", stats.pairs_evaluated}, {"poses_checked", stats.poses_checked},
+          {"rejected_pregrasp", stats.rejected_pregrasp}, {"rejected_ground", stats.rejected_ground},
+          {"ground", bool(o.ground)}, {"rejected_closed", stats.rejected_closed},
+          {"rejected_approach", stats.rejected_approach}, {"collision_free", stats.collision_free},
+          {"collision_seconds", stats.collision_seconds}, {"kept", kept},
+          {"point_contacts", json::parse(point_contacts, "point-contact provenance")}};
 }
 
 // splitmix64: a seeded, platform-independent hash for the per-pair approach phase.
@@ -110,6 +117,44 @@ double seat(const Context& c, const std::vector<int32_t>& ids, const Eigen::Vect
   return lowest;
 }
 
+// Contact patch of pad i (pose pad_pose, object points `ids` near its contact) by the contact
+// plugin: the grasp's overlap, pad S_n (patch-weighted normal) and effective normal of that pad.
+void touch(const Context& c, const std::vector<int32_t>& ids, int i, const Pose& pad_pose, const Eigen::Vector3d& axis,
+           tw_grasp& d) {
+  const auto& g = c.gripper;
+  const tw_score_options& so = c.o.rank.scores;
+  std::vector<double> points, normals, areas, weights(ids.size());
+  int32_t self = 0;
+  for (size_t j = 0; j < ids.size(); ++j) {
+    if (ids[j] == d.vertex[i]) self = static_cast<int32_t>(j);
+    for (int a = 0; a < 3; ++a) {
+      points.push_back(c.mesh.vertices(ids[j], a));
+      normals.push_back(c.mesh.normals(ids[j], a));
+    }
+    areas.push_back(c.mesh.areas[ids[j]]);
+  }
+  tw_contact_query query{};
+  query.struct_size = sizeof query;
+  write_matrix(pad_pose, query.pad_pose);
+  query.pad_width = g.pads[i].width;
+  query.pad_height = g.pads[i].height;
+  query.force = so.force;
+  query.point_count = static_cast<int32_t>(ids.size());
+  query.points = points.data();
+  query.normals = normals.data();
+  query.areas = areas.data();
+  query.contact_index = self;
+  tw_contact_result result{};
+  result.struct_size = sizeof result;
+  result.weights = weights.data();
+  c.contact.patch(query, result);
+  Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
+  for (size_t j = 0; j < ids.size(); ++j) mean_normal += weights[j] * c.mesh.normals.row(ids[j]).transpose();
+  d.overlap[i] = result.overlap;
+  d.S_n_contact[i] = score::contact_score(mean_normal, i == 0 ? Eigen::Vector3d(-axis) : axis, result.overlap, so);
+  for (int a = 0; a < 3; ++a) d.normal[3 * i + a] = result.normal[a];
+}
+
 PairResult evaluate(const Context& c, const tw_grasp& candidate) {
   PairResult out;
   const auto& g = c.gripper;
@@ -142,7 +187,6 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
   const Eigen::Vector3d v = axis.cross(u);
   const int K = c.o.approaches;
   const double phase = (mix(c.o.seed ^ mix(static_cast<uint64_t>(pair.vertex[0]))) >> 11) * 0x1.0p-53 * 2 * M_PI / K;
-  const tw_score_options& so = c.o.rank.scores;
 
   for (int k = 0; k < K; ++k) {
     const double theta = phase + 2 * M_PI * k / K;
@@ -204,39 +248,7 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
     d = pair;
     d.width = closed_width;
     for (int a = 0; a < 3; ++a) d.centre[a] = frame.translation()[a];
-    for (int i = 0; i < 2; ++i) {
-      const std::vector<int32_t>& ids = near[i];
-      std::vector<double> points, normals, areas, weights(ids.size());
-      int32_t self = 0;
-      for (size_t j = 0; j < ids.size(); ++j) {
-        if (ids[j] == pair.vertex[i]) self = static_cast<int32_t>(j);
-        for (int a = 0; a < 3; ++a) {
-          points.push_back(c.mesh.vertices(ids[j], a));
-          normals.push_back(c.mesh.normals(ids[j], a));
-        }
-        areas.push_back(c.mesh.areas[ids[j]]);
-      }
-      tw_contact_query query{};
-      query.struct_size = sizeof query;
-      write_matrix(root * closed.pads[i], query.pad_pose);
-      query.pad_width = g.pads[i].width;
-      query.pad_height = g.pads[i].height;
-      query.force = so.force;
-      query.point_count = static_cast<int32_t>(ids.size());
-      query.points = points.data();
-      query.normals = normals.data();
-      query.areas = areas.data();
-      query.contact_index = self;
-      tw_contact_result result{};
-      result.struct_size = sizeof result;
-      result.weights = weights.data();
-      c.contact.patch(query, result);
-      Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero();
-      for (size_t j = 0; j < ids.size(); ++j) mean_normal += weights[j] * c.mesh.normals.row(ids[j]).transpose();
-      d.overlap[i] = result.overlap;
-      d.S_n_contact[i] = score::contact_score(mean_normal, i == 0 ? Eigen::Vector3d(-axis) : axis, result.overlap, so);
-      for (int a = 0; a < 3; ++a) d.normal[3 * i + a] = result.normal[a];
-    }
+    for (int i = 0; i < 2; ++i) touch(c, near[i], i, root * closed.pads[i], axis, d);
     d.S_n = d.S_n_contact[0] * d.S_n_contact[1];
     d.S_G = d.S_d * d.S_n * d.S_c * d.S_h;
     const ForceWindow window = force_window(axis, Eigen::Vector3d(d.normal), Eigen::Vector3d(d.normal + 3),
@@ -257,29 +269,8 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
 
 }  // namespace
 
-void validate(const tw_plan_options& o, const char* function) {
-  tw_rank_options rank = o.rank;
-  rank.max_width = 1;  // replaced by the gripper's range
-  validate(rank, function);
-  auto check = [&](double value, const char* name, bool positive) {
-    if (!std::isfinite(value) || value < 0 || (positive && value == 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option " + name + " = " +
-                                               std::to_string(value) + " must be a finite number " + (positive ? "> 0" : ">= 0"));
-  };
-  if (o.approaches < 1 || o.approaches > 360)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approaches = " +
-                                             std::to_string(o.approaches) + " must be in 1..360");
-  check(o.pregrasp_margin, "pregrasp_margin", false);
-  check(o.approach_distance, "approach_distance", false);
-  check(o.approach_step, "approach_step", false);
-  check(o.contact_clearance, "contact_clearance", false);
-  if (o.max_pairs < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option max_pairs must be >= 0");
-}
-
 GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, const gripper::GripperCollision& collision,
               const tw_plan_options& o, tw_progress_fn progress, void* user, PlanStats* stats_out) {
-  validate(o, "tw_plan");
   if (!map.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "tw_plan: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   report_progress(progress, user, 0.0, "pairs");
@@ -324,14 +315,11 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   std::vector<Grasp> evaluated;
   std::vector<size_t> kept;
   std::vector<const tw_grasp*> sorted;
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   const size_t batch = 64;
   for (size_t begin = 0; begin < order.size(); begin += batch) {
     const size_t end = std::min(order.size(), begin + batch);
     std::vector<PairResult> results(end - begin);
-    arena.execute([&] {
-      tbb::parallel_for(size_t(begin), end, [&](size_t i) { results[i - begin] = evaluate(c, pairs.grasps[order[i].second].data); });
-    });
+    parallel_for(size_t(begin), end, o.threads, [&](size_t i) { results[i - begin] = evaluate(c, pairs.grasps[order[i].second].data); });
     for (auto& r : results) {
       stats.pairs_evaluated += 1;
       stats.poses_checked += r.stats.poses_checked;
@@ -362,25 +350,8 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
 
   GraspSet set;
   for (size_t k : kept) set.grasps.push_back(evaluated[k]);
-  std::ostringstream json;
-  json << "{\"planner\":\"gripper\",\"library_version\":\"" << tw_version_string() << "\",\"mesh_hash\":\""
-       << mesh.hash << "\",\"gripper\":{\"name\":" << quoted(gripper.model->name)
-       << ",\"urdf\":" << quoted(gripper.model->source)
-       << ",\"config\":" << (gripper.config_path.empty() ? "null" : quoted(gripper.config_path))
-       << ",\"width_min\":" << number(gripper.width_min) << ",\"width_max\":" << number(gripper.width_max)
-       << "},\"contact_model\":{\"name\":" << quoted(contact.library().name())
-       << ",\"path\":" << quoted(contact.library().path())
-       << ",\"abi_version\":" << contact.library().table().abi_version
-       << ",\"config\":" << quoted(contact_config) << "},\"seed\":" << o.seed << ",\"approaches\":" << o.approaches
-       << ",\"pregrasp_margin\":" << number(o.pregrasp_margin) << ",\"approach_distance\":" << number(o.approach_distance)
-       << ",\"approach_step\":" << number(step) << ",\"contact_clearance\":" << number(o.contact_clearance)
-       << ",\"max_pairs\":" << o.max_pairs << ",\"pairs\":" << stats.pairs << ",\"pairs_evaluated\":" << stats.pairs_evaluated
-       << ",\"poses_checked\":" << stats.poses_checked << ",\"rejected_pregrasp\":" << stats.rejected_pregrasp
-       << ",\"rejected_ground\":" << stats.rejected_ground << ",\"ground\":" << (o.ground ? "true" : "false")
-       << ",\"rejected_closed\":" << stats.rejected_closed << ",\"rejected_approach\":" << stats.rejected_approach
-       << ",\"collision_free\":" << stats.collision_free << ",\"collision_seconds\":" << number(stats.collision_seconds)
-       << ",\"kept\":" << set.grasps.size() << ",\"point_contacts\":" << pairs.provenance_json << "}";
-  set.provenance_json = json.str();
+  set.provenance_json = json::dump(provenance(mesh, gripper, contact, contact_config, o, step, stats, set.grasps.size(),
+                                               pairs.provenance_json));
   if (stats_out) *stats_out = stats;
   report_progress(progress, user, 1.0, "done");
   return set;

@@ -15,10 +15,8 @@ struct PlanStats {
   double collision_seconds = 0;  // CPU time summed over threads spent in collision checks
 };
 
-// Checks the plan options (and the rank/score options inside), naming the bad field.
-void validate(const tw_plan_options& options, const char* function);
-
-// Plans ranked gripper poses on a map; deterministic for a given seed (any thread count).
+// Plans ranked gripper poses on a map; deterministic for a given seed (any thread count). The
+// options are checked by capi (capi/option_checks.hpp) before this is called.
 GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper,
               const gripper::GripperCollision& collision, const tw_plan_options& options, tw_progress_fn progress,
               void* user, PlanStats* stats = nullptr);

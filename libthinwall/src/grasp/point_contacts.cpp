@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 #include <string>
 
 #include <Eigen/Geometry>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "base/parallel.hpp"
 
 namespace tw::grasp {
 namespace {
@@ -28,23 +29,11 @@ void put3(double* out, const Eigen::Vector3d& v) {
   out[2] = v.z();
 }
 
-// A JSON number (non-finite values as null, which JSON lacks).
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
-std::string json_score_options(const tw_score_options& o) {
-  std::ostringstream s;
-  s << "{\"force\":" << json_number(o.force) << ",\"w_d\":" << json_number(o.w_d)
-    << ",\"w_n\":" << json_number(o.w_n) << ",\"w_c\":" << json_number(o.w_c) << ",\"w_h\":" << json_number(o.w_h)
-    << ",\"delta_max\":" << json_number(o.delta_max) << ",\"radius\":" << json_number(o.radius) << ",\"up\":["
-    << json_number(o.up[0]) << "," << json_number(o.up[1]) << "," << json_number(o.up[2])
-    << "],\"curvature_unit\":" << json_number(o.curvature_unit) << ",\"neighbourhood\":\""
-    << (o.neighbourhood == TW_NEIGHBOURHOOD_BALL ? "ball" : "patch") << "\"}";
-  return s.str();
+json::Json score_options_json(const tw_score_options& o) {
+  return {{"force", o.force}, {"w_d", o.w_d}, {"w_n", o.w_n}, {"w_c", o.w_c}, {"w_h", o.w_h},
+          {"delta_max", o.delta_max}, {"radius", o.radius}, {"up", {o.up[0], o.up[1], o.up[2]}},
+          {"curvature_unit", o.curvature_unit},
+          {"neighbourhood", o.neighbourhood == TW_NEIGHBOURHOOD_BALL ? "ball" : "patch"}};
 }
 
 }  // namespace
@@ -82,21 +71,6 @@ std::vector<size_t> suppress_non_maxima(const std::vector<const tw_grasp*>& sort
   return kept;
 }
 
-void validate(const tw_rank_options& o, const char* function) {
-  score::validate(o.scores, function);
-  auto check = [&](double v, const char* name, bool strictly_positive) {
-    if (!std::isfinite(v) || v < 0 || (strictly_positive && v == 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": rank option " + name + " = " +
-                                               std::to_string(v) + " must be a finite number " +
-                                               (strictly_positive ? "> 0" : ">= 0"));
-  };
-  check(o.max_width, "max_width", true);
-  check(o.nms_distance, "nms_distance", false);
-  check(o.nms_angle_deg, "nms_angle_deg", false);
-  check(o.mass, "mass", false);
-  check(o.friction, "friction", false);
-}
-
 ForceWindow force_window(const Eigen::Vector3d& axis, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2,
                          double deformation, const tw_rank_options& o) {
   ForceWindow window;
@@ -130,7 +104,6 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
 }
 
 GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options& o) {
-  validate(o, "tw_rank_point_contacts");
   if (!map.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "tw_rank_point_contacts: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   const int32_t nv = mesh.vertex_count();
@@ -163,7 +136,7 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
   // partner relation is mutual.
   std::vector<tw_grasp> slots(nv);
   std::vector<char> made(nv, 0);
-  score::parallel_over(nv, so.threads, [&](int32_t begin, int32_t end) {
+  parallel_blocks(nv, so.threads, int32_t(256), [&](int32_t begin, int32_t end) {
     for (int32_t x = begin; x < end; ++x) {
       const int32_t y = map.partner[x];
       if (y < 0 || y >= nv || y == x) continue;
@@ -228,17 +201,15 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
   GraspSet set;
   set.grasps.reserve(kept.size());
   for (size_t k : kept) set.grasps.push_back(Grasp{*sorted[k], {}, {}});
-  std::ostringstream json;
-  json << "{\"planner\":\"point_contacts\",\"contact_model\":\"point_tip\",\"library_version\":\""
-       << tw_version_string() << "\",\"mesh_hash\":\"" << mesh.hash << "\",\"map\":"
-       << (map.provenance_json.empty() ? std::string("null") : map.provenance_json)
-       << ",\"scores\":" << json_score_options(so) << ",\"max_width\":" << json_number(o.max_width)
-       << ",\"top\":" << o.top << ",\"nms_distance\":" << json_number(o.nms_distance)
-       << ",\"nms_angle_deg\":" << json_number(o.nms_angle_deg) << ",\"mass\":" << json_number(o.mass)
-       << ",\"friction\":" << json_number(o.friction) << ",\"feasible_only\":" << (o.feasible_only ? "true" : "false")
-       << ",\"candidates\":" << candidates << ",\"feasible\":" << feasible << ",\"kept\":" << set.grasps.size()
-       << "}";
-  set.provenance_json = json.str();
+  const json::Json map_provenance =
+      map.provenance_json.empty() ? json::Json() : json::parse(map.provenance_json, "stiffness map provenance");
+  set.provenance_json = json::dump(
+      {{"planner", "point_contacts"}, {"contact_model", "point_tip"}, {"library_version", tw_version_string()},
+       {"mesh_hash", mesh.hash}, {"map", map_provenance}, {"scores", score_options_json(so)},
+       {"max_width", o.max_width}, {"top", o.top}, {"nms_distance", o.nms_distance},
+       {"nms_angle_deg", o.nms_angle_deg}, {"mass", o.mass}, {"friction", o.friction},
+       {"feasible_only", bool(o.feasible_only)}, {"candidates", candidates}, {"feasible", feasible},
+       {"kept", set.grasps.size()}});
   return set;
 }
 

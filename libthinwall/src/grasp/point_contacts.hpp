@@ -15,9 +15,6 @@ struct ForceWindow {
   double max = 0;  // N; +inf when the grasp does not deform
 };
 
-// Checks every rank option (and the score options inside), naming the bad field.
-void validate(const tw_rank_options& options, const char* function);
-
 // Force window of fingers pushing along +axis at contact 1 and -axis at contact 2 (outward normals
 // n1, n2): min = m g / sum_i (mu cos t_i - sin t_i) (t_i: angle between the finger force and the
 // inward normal; a conservative sum of the friction left over by each contact's tangential push,
@@ -33,7 +30,8 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
                                        double min_offset);
 
 // Ranks every unordered pair (x, y(x)) of the map with both contacts unclamped and |x - y| <=
-// max_width, best S_G first, suppressed and truncated per options.
+// max_width, best S_G first, suppressed and truncated per options (checked by capi first:
+// capi/option_checks.hpp).
 GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options& options);
 
 }  // namespace tw::grasp

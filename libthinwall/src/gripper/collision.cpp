@@ -6,7 +6,7 @@
 #include <list>
 #include <mutex>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw::gripper {
 namespace {

@@ -14,7 +14,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "mesh/build.hpp"
 
 namespace tw::gripper {

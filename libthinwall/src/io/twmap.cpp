@@ -13,7 +13,7 @@
 #include <iterator>
 #include <vector>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "mesh/build.hpp"
 
 namespace tw::io {

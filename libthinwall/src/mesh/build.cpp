@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "mesh/clean.hpp"
 #include "mesh/remesh.hpp"
 

@@ -21,7 +21,7 @@
 
 #include <Eigen/Geometry>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "mesh/build.hpp"
 
 namespace tw {

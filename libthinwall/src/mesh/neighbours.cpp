@@ -7,9 +7,9 @@
 #include <utility>
 
 #include <nanoflann.hpp>
-#include <tbb/parallel_for.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 
 namespace tw {
 namespace {
@@ -73,7 +73,7 @@ int32_t PointIndex::nearest(const Eigen::Vector3d& p) const {
   return static_cast<int32_t>(index);
 }
 
-NeighbourTable radius_neighbours(const Mesh& mesh, double radius) {
+NeighbourTable radius_neighbours(const Mesh& mesh, double radius, int threads) {
   check_radius(radius);
   const PointIndex index(mesh.vertices);
   const std::size_t nv = std::size_t(mesh.vertices.rows());
@@ -84,7 +84,7 @@ NeighbourTable radius_neighbours(const Mesh& mesh, double radius) {
   std::vector<std::vector<int32_t>> chunk_ids(chunks);
   NeighbourTable table;
   table.offsets.assign(nv + 1, 0);
-  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t c) {
+  parallel_for(std::size_t(0), chunks, threads, [&](std::size_t c) {
     std::vector<std::pair<uint32_t, double>> matches;
     std::vector<int32_t>& ids = chunk_ids[c];
     for (std::size_t i = c * kChunk; i < std::min(nv, (c + 1) * kChunk); ++i) {

@@ -32,7 +32,7 @@ class PointIndex {
   std::unique_ptr<Impl> impl_;
 };
 
-// Every vertex's neighbours within radius (itself included), computed on all cores.
-NeighbourTable radius_neighbours(const Mesh& mesh, double radius);
+// Every vertex's neighbours within radius (itself included), on `threads` cores (base/parallel.hpp rule).
+NeighbourTable radius_neighbours(const Mesh& mesh, double radius, int threads = 0);
 
 }  // namespace tw

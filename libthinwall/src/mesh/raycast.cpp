@@ -11,9 +11,9 @@
 
 #include <Eigen/Geometry>
 #include <embree3/rtcore.h>
-#include <tbb/parallel_for.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 
 namespace tw {
 namespace {
@@ -205,7 +205,7 @@ Vertices ray_starts(const Mesh& mesh) {
 }  // namespace
 
 void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner, double* hit_point,
-                       double* distance, int32_t* rule) {
+                       double* distance, int32_t* rule, int threads) {
   const Settings s = settings_of(mesh, options);
   const Eigen::Index nv = mesh.vertices.rows();
   if (mesh.normals.rows() != nv)
@@ -217,7 +217,7 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
   const Scene scene(mesh, centre);
   const Vertices starts = ray_starts(mesh);
 
-  tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index i) {
+  parallel_for(Eigen::Index(0), nv, threads, [&](Eigen::Index i) {
     const Eigen::Vector3d n = mesh.normals.row(i).transpose();
     const Eigen::Vector3d start = starts.row(i).transpose();
     Antipode found;

@@ -36,7 +36,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Surface_mesh.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw {
 namespace {

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <set>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw::plugin {
 namespace fs = std::filesystem;

@@ -9,19 +9,14 @@
 #include <Eigen/Dense>
 #include <tbb/enumerable_thread_specific.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 #include "mesh/neighbours.hpp"
 
 namespace tw::score {
 namespace {
 
 double clip01(double value) { return std::isnan(value) ? 0.0 : std::clamp(value, 0.0, 1.0); }
-
-[[noreturn]] void bad_option(const char* function, const std::string& field, double value,
-                             const char* requirement) {
-  throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option " + field + " = " +
-                                           std::to_string(value) + " " + requirement);
-}
 
 // Undirected edge adjacency of the mesh as CSR (each neighbour listed once).
 void vertex_adjacency(const Mesh& mesh, std::vector<int64_t>& offsets, std::vector<int32_t>& ids) {
@@ -111,31 +106,6 @@ class QuadricFit {
 
 }  // namespace
 
-void validate(const tw_score_options& o, const char* function) {
-  auto finite_nonnegative = [&](double v, const char* name) {
-    if (!std::isfinite(v) || v < 0) bad_option(function, name, v, "must be finite and >= 0");
-  };
-  auto positive = [&](double v, const char* name) {
-    if (!std::isfinite(v) || !(v > 0)) bad_option(function, name, v, "must be a positive finite number");
-  };
-  positive(o.force, "force");
-  finite_nonnegative(o.w_d, "w_d");
-  finite_nonnegative(o.w_n, "w_n");
-  finite_nonnegative(o.w_c, "w_c");
-  finite_nonnegative(o.w_h, "w_h");
-  positive(o.delta_max, "delta_max");
-  positive(o.radius, "radius");
-  positive(o.curvature_unit, "curvature_unit");
-  const Eigen::Vector3d up(o.up[0], o.up[1], o.up[2]);
-  if (!up.allFinite() || !(up.norm() > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option up = (" +
-                                             std::to_string(o.up[0]) + ", " + std::to_string(o.up[1]) + ", " +
-                                             std::to_string(o.up[2]) + ") must be a finite non-zero vector");
-  if (o.neighbourhood != TW_NEIGHBOURHOOD_PATCH && o.neighbourhood != TW_NEIGHBOURHOOD_BALL)
-    bad_option(function, "neighbourhood", o.neighbourhood, "must be TW_NEIGHBOURHOOD_PATCH (0) or _BALL (1)");
-  if (o.threads < 0) bad_option(function, "threads", o.threads, "must be >= 0 (0 = all cores)");
-}
-
 double deformation_score(double deformation, const tw_score_options& o) {
   return clip01(0.5 - 0.5 * std::tanh(o.w_d * (deformation / o.delta_max - 1.0)));
 }
@@ -164,7 +134,6 @@ Quadric fit_quadric(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Ve
 }
 
 SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
-  validate(o, "surface_features");
   const int32_t nv = mesh.vertex_count();
   if (mesh.normals.rows() != nv)
     throw Error(TW_ERR_MESH, "surface_features: mesh " + mesh.source + " has " + std::to_string(mesh.normals.rows()) +
@@ -179,7 +148,7 @@ SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
   std::vector<int64_t> adjacency_offsets;
   std::vector<int32_t> adjacency;
   if (o.neighbourhood == TW_NEIGHBOURHOOD_BALL)
-    ball = radius_neighbours(mesh, d);
+    ball = radius_neighbours(mesh, d, o.threads);
   else
     vertex_adjacency(mesh, adjacency_offsets, adjacency);
 
@@ -187,7 +156,7 @@ SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
     std::vector<int32_t> stamp, ids;
   };
   tbb::enumerable_thread_specific<Scratch> scratch;
-  parallel_over(nv, o.threads, [&](int32_t begin, int32_t end) {
+  parallel_blocks(nv, o.threads, int32_t(256), [&](int32_t begin, int32_t end) {
     Scratch& s = scratch.local();
     for (int32_t x = begin; x < end; ++x) {
       const Eigen::Vector3d px = mesh.vertices.row(x).transpose();
@@ -255,7 +224,7 @@ ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, con
   height_range(mesh, up, h_min, h_max);
   ScoreMaps maps;
   for (auto* m : {&maps.S_d, &maps.S_n, &maps.S_c, &maps.S_h, &maps.S_G}) m->resize(nv);
-  parallel_over(nv, o.threads, [&](int32_t begin, int32_t end) {
+  parallel_blocks(nv, o.threads, int32_t(256), [&](int32_t begin, int32_t end) {
     for (int32_t x = begin; x < end; ++x) {
       // Linear model: |u| at F_G is F_G / s (0 on a rigid vertex, NaN scores 0 when s is unknown).
       const double s = stiffness[x];

@@ -5,9 +5,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "fem/stiffness_map.hpp"
 #include "mesh/mesh.hpp"
@@ -38,19 +35,6 @@ struct SurfaceFeatures {
 struct ScoreMaps {
   std::vector<double> S_d, S_n, S_c, S_h, S_G;
 };
-
-// Runs body(begin, end) over the vertex range [0, n) in blocks on `threads` cores (0 = all).
-template <class Body>
-void parallel_over(int32_t n, int threads, Body&& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, n, 256),
-                      [&](const tbb::blocked_range<int32_t>& r) { body(r.begin(), r.end()); });
-  });
-}
-
-// Checks every option (finite, positive where needed, unit up axis), naming the bad field.
-void validate(const tw_score_options& options, const char* function);
 
 // S_d = 1/2 - 1/2 tanh(w_d (deformation / delta_max - 1)), clipped; deformation in metres at F_G.
 double deformation_score(double deformation, const tw_score_options& options);

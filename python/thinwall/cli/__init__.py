@@ -11,13 +11,14 @@ from ..errors import ThinwallError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand of this package registered."""
+    """The argument parser with every subcommand module of this package registered (modules
+    whose name starts with "_" hold shared helpers, not subcommands)."""
     from .. import __version__
     parser = argparse.ArgumentParser(
         prog="thinwall", description="Grasp planning for thin-walled deformable objects.")
     parser.add_argument("--version", action="version", version=f"thinwall {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module in sorted(m.name for m in pkgutil.iter_modules(__path__)):
+    for module in sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")):
         importlib.import_module(f"{__name__}.{module}").register(subparsers)
     return parser
 

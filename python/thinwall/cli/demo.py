@@ -56,9 +56,10 @@ def run(args) -> int:
 
 
 def run_grippers(args, smap, maps, force, step) -> None:
-    """The same map ranked with the shipped grippers (issue 5): two_tip with its figure, then
+    """The same map ranked with the shipped grippers: two_tip with its figure, then
     the best poses of parallel_pad (flat 20 x 20 mm pads)."""
-    from ..gripper import Gripper, plan
+    from ..gripper import Gripper
+    from ..planner import plan
     from ..gripper_plot import gripper_figure
     grippers = Path(__file__).resolve().parents[3] / "grippers"
     if not (grippers / "two_tip" / "two_tip.urdf").is_file():

@@ -2,12 +2,10 @@
 from __future__ import annotations
 
 import json
-import math
 
 from ..units import parse_quantity
+from ._common import BUILTIN_PREFIX, BUILTINS, finite, load_mesh
 
-BUILTIN_PREFIX = "builtin:"
-BUILTINS = ("bottle", "cup", "cylinder")
 
 
 def register(subparsers) -> None:
@@ -26,35 +24,6 @@ def register(subparsers) -> None:
                         help="keep every connected component (default: the largest only)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
     parser.set_defaults(run=run)
-
-
-def load(spec: str, scale: float = 1.0, target_edge=None, **options):
-    """The Mesh named by a file path or ``builtin:NAME`` (built-ins come from thinwall.shapes)."""
-    from ..mesh import Mesh
-    if not spec.startswith(BUILTIN_PREFIX):
-        return Mesh.load(spec, scale=scale, target_edge=target_edge, **options)
-    name = spec[len(BUILTIN_PREFIX):]
-    if name not in BUILTINS:
-        raise ValueError(f"unknown built-in shape '{name}' (known: {', '.join(BUILTINS)})")
-    if scale != 1.0:
-        raise ValueError("--scale does not apply to built-in shapes (they are in metres)")
-    try:
-        from .. import shapes
-    except ImportError as exc:
-        raise ValueError(f"built-in shapes are not available: {exc}") from exc
-    mesh, _thickness = getattr(shapes, name)()
-    return mesh.remesh(target_edge) if target_edge is not None else mesh
-
-
-def _finite(value):
-    """JSON has no infinity: non-finite numbers become null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    return value
 
 
 def summary(spec: str, mesh) -> dict:
@@ -104,9 +73,9 @@ def run(args) -> int:
     options = {"clean": not args.no_clean, "keep_largest_component": not args.all_components}
     target = parse_quantity(args.target_edge, "length") if args.target_edge else None
     if args.mesh.startswith(BUILTIN_PREFIX):
-        mesh = load(args.mesh, args.scale, target)
+        mesh = load_mesh(args.mesh, args.scale, target)
     else:
-        mesh = load(args.mesh, args.scale, target, **options)
+        mesh = load_mesh(args.mesh, args.scale, target, **options)
     info = summary(args.mesh, mesh)
-    print(json.dumps(_finite(info), indent=2) if args.json else format_text(info))
+    print(json.dumps(finite(info), indent=2) if args.json else format_text(info))
     return 0

@@ -15,7 +15,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ..gripper import plugin_folders, plugins
+    from ..plugins import plugin_folders, plugins
     print("searched: " + (", ".join(plugin_folders()) or "(no plugin folder exists)"))
     records = plugins(args.paths)
     loaded = [r for r in records if r.refusal is None]

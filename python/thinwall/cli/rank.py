@@ -22,7 +22,8 @@ def rank_point(args, smap, keywords):
 
 def rank_gripper(args, smap, keywords):
     """A URDF gripper (--gripper) with a contact plugin (--contact): ranked root poses."""
-    from ..gripper import Gripper, plan
+    from ..gripper import Gripper
+    from ..planner import plan
     gripper = Gripper.from_urdf(args.gripper, config=args.gripper_config)
     args.loaded_gripper = gripper
     return plan(smap, gripper, contact=args.contact, top=args.top, approaches=args.approaches,

@@ -6,12 +6,7 @@ import math
 import time
 
 from ..units import parse_quantity
-from .info import BUILTIN_PREFIX, BUILTINS, _finite
-from .info import load as load_mesh
-
-# Widest radius of each built-in shape at its defaults: a target edge becomes a resolution
-# (segments around the widest ring, edge = 2 pi r / resolution) so the thickness field stays valid.
-_BUILTIN_RADIUS = {"bottle": 0.035, "cup": 0.04, "cylinder": 0.03}
+from ._common import BUILTIN_PREFIX, BUILTINS, finite, mesh_and_thickness
 
 
 def register(subparsers) -> None:
@@ -45,34 +40,14 @@ def register(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
-def _mesh_and_thickness(args):
-    """The mesh and its thickness (metres: a float or a per-vertex array)."""
-    thickness = parse_quantity(args.thickness, "length") if args.thickness else None
-    target = parse_quantity(args.target_edge, "length") if args.target_edge else None
-    if not args.mesh.startswith(BUILTIN_PREFIX):
-        mesh = load_mesh(args.mesh, scale=args.scale, target_edge=target)
-        return mesh, 3.5e-4 if thickness is None else thickness
-    name = args.mesh[len(BUILTIN_PREFIX):]
-    if name not in BUILTINS:
-        raise ValueError(f"unknown built-in shape '{name}' (known: {', '.join(BUILTINS)})")
-    if args.scale != 1.0:
-        raise ValueError("--scale does not apply to built-in shapes (they are in metres)")
-    from .. import shapes
-    options = {}
-    if target is not None:
-        if not target > 0:
-            raise ValueError(f"--target-edge must be positive, got {args.target_edge}")
-        options["resolution"] = int(round(2 * math.pi * _BUILTIN_RADIUS[name] / target))
-    mesh, field = getattr(shapes, name)(**options)
-    return mesh, field if thickness is None else thickness
-
-
 def run(args) -> int:
     from ..model import Model
     from ..stiffness_map import StiffnessMap
 
     clock = time.perf_counter()
-    mesh, thickness = _mesh_and_thickness(args)
+    mesh, thickness = mesh_and_thickness(
+        args.mesh, args.scale, parse_quantity(args.target_edge, "length") if args.target_edge else None,
+        parse_quantity(args.thickness, "length") if args.thickness else None)
     model = Model(mesh, material=args.material, thickness=thickness, E=args.E, nu=args.nu,
                   fixture=args.fixture, pinch=args.pinch, progress=not args.quiet)
     model_seconds = time.perf_counter() - clock
@@ -94,6 +69,6 @@ def run(args) -> int:
                         model=model.info, provenance=smap.provenance,
                         seconds={"model": model_seconds, "map": map_seconds})
         with open(args.json, "w", encoding="utf-8") as out:
-            json.dump(_finite(document), out, indent=2)
+            json.dump(finite(document), out, indent=2)
             out.write("\n")
     return 0

@@ -1,0 +1,161 @@
+// The inside of SparseCholesky shared by its four files (cholesky_analysis.cpp,
+// cholesky_numeric.cpp, cholesky_solve.cpp, cholesky_selinv.cpp): the CHOLMOD factor in its
+// supernodal layout, the elimination tree split for threads, per-thread buffers.
+#pragma once
+#include <cholmod.h>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "fem/cholesky.hpp"
+
+extern "C" {
+void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda, int* info,
+             size_t uplo_len, size_t diag_len);
+void dlauum_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
+}
+
+namespace tw::fem {
+namespace cholesky_detail {
+
+using Clock = std::chrono::steady_clock;
+
+inline double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A cholmod_common set up the way every call of ours needs it (silent, supernodal, METIS).
+inline void start_common(cholmod_common& c) {
+  cholmod_l_start(&c);
+  c.print = 0;  // never print: errors are reported through tw::Error
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.nmethods = 1;
+  c.method[0].ordering = CHOLMOD_METIS;
+  c.postorder = 1;
+}
+
+// One solve's CHOLMOD state: a thread never shares it while a solve runs.
+struct SolveWorkspace {
+  cholmod_common common;
+  cholmod_dense* x = nullptr;
+  cholmod_dense* y = nullptr;
+  cholmod_dense* e = nullptr;
+  SolveWorkspace() { start_common(common); }
+  ~SolveWorkspace() {
+    cholmod_l_free_dense(&x, &common);
+    cholmod_l_free_dense(&y, &common);
+    cholmod_l_free_dense(&e, &common);
+    cholmod_l_finish(&common);
+  }
+};
+
+// Per-thread dense buffers of the selected inversion.
+struct SelInvBuffers {
+  std::vector<double> inv_diag, y, zrr;
+  std::vector<int64_t> pos, ends;
+};
+
+// Rows [begin, end) below a supernode's diagonal block that are columns of one ancestor; the
+// places of rows b >= begin in that ancestor's row list are at pos[offset + b].
+struct UpdateRun {
+  int64_t begin, end, ancestor, offset;
+};
+
+// Per-thread buffers of the numeric factorization.
+struct FactorBuffers {
+  std::vector<double> update, inverse;
+  std::vector<UpdateRun> runs;
+  std::vector<int64_t> pos, ends;
+};
+
+// The supernodal elimination tree, postordered (a parent after its children; the subtree of sn
+// is [first[sn], sn]), split for the threads: the top (large supernodes, few of them
+// independent) runs in order with multithreaded BLAS; below it, whole subtrees go to the threads.
+struct SupernodeTree {
+  std::vector<int64_t> parent, first;
+  std::vector<double> work;          // flops of each supernode's step
+  double total = 0;                  // of the whole tree
+  std::vector<int64_t> top;          // descending: each after its parent
+  std::vector<int64_t> subtrees;     // roots, largest subtree first
+};
+
+// Throws std::bad_alloc or TW_ERR_INTERNAL for a failed CHOLMOD call.
+[[noreturn]] void throw_cholmod(const cholmod_common& c, const char* what);
+
+// Checks the shape, order and finiteness of a lower-triangle CSC matrix.
+void check_lower(const LowerCsc& a);
+
+}  // namespace cholesky_detail
+
+struct SparseCholesky::Impl {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  int32_t n = 0;
+  double symbolic_seconds = 0, numeric_seconds = 0;
+  std::vector<int64_t> inverse_perm;  // original equation -> position in elimination order
+  std::vector<int64_t> super_of;      // position in elimination order -> supernode
+  std::vector<int64_t> pattern_colptr;  // the pattern of A the analysis was made for (refactor
+  std::vector<int32_t> pattern_rowind;  // checks new values come on the same one)
+  bool factored = false;                // false until a factorization succeeded
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<cholesky_detail::SolveWorkspace>> pool;
+
+  Impl() { cholesky_detail::start_common(common); }
+  ~Impl() {
+    pool.clear();
+    cholmod_l_free_factor(&factor, &common);
+    cholmod_l_finish(&common);
+  }
+
+  const int64_t* super() const { return static_cast<const int64_t*>(factor->super); }
+  const int64_t* pi() const { return static_cast<const int64_t*>(factor->pi); }
+  const int64_t* px() const { return static_cast<const int64_t*>(factor->px); }
+  const int64_t* s() const { return static_cast<const int64_t*>(factor->s); }
+  const double* x() const { return static_cast<const double*>(factor->x); }
+  int64_t nsuper() const { return static_cast<int64_t>(factor->nsuper); }
+
+  // Throws TW_ERR_INTERNAL naming `what` when no factorization has succeeded (a failed refactor).
+  void require_factor(const char* what) const {
+    if (!factored) throw Error(TW_ERR_INTERNAL, std::string("SparseCholesky::") + what + ": no valid factorization (the last one failed)");
+  }
+  // Symbolic analysis of a's pattern plus extra (METIS order, supernodes), L allocated.
+  void analyse(const LowerCsc& a, const std::vector<std::pair<int32_t, int32_t>>& extra);
+  // Numeric factorization of a (the analysed pattern) with the pivot check; sets factored.
+  void factor_values(const LowerCsc& a, int threads);
+  // Offset of entry (i, j) of the inverse (original numbering) in the layout of L, -1 if absent.
+  int64_t locate(int32_t i, int32_t j) const;
+  // rows[a..r) are sorted rows below some supernode's diagonal block, rows[a] a column of
+  // ancestor anc: pos[b] becomes the place of rows[b] in anc's row list, for b in [a, r), and
+  // ends[b] the end of the stretch of b where those places are consecutive (so a scatter or
+  // gather moves contiguous pieces). Returns the end of the run of rows that are anc's columns.
+  int64_t ancestor_positions(const int64_t* rows, int64_t a, int64_t r, int64_t anc, int64_t* pos,
+                             int64_t* ends) const;
+  // The supernodal elimination tree with the work of each supernode (flops(nc, r)), split for
+  // `threads` threads (cholesky_detail::SupernodeTree).
+  cholesky_detail::SupernodeTree split_tree(int threads, double (*flops)(double nc, double r)) const;
+  // Numeric factorization of a (original numbering) into factor->x, CHOLMOD's supernodal LL^T
+  // layout: independent subtrees on threads, the top of the tree with multithreaded BLAS.
+  void factorize(const LowerCsc& a, int threads);
+  // Factors supernode sn (its block of L holds A plus every descendant's update) and subtracts
+  // its update L_R L_R^T from its ancestors' blocks; locks[anc] guards a shared ancestor.
+  void factor_supernode(int64_t sn, cholesky_detail::FactorBuffers& buf, std::vector<std::mutex>* locks,
+                        const std::vector<char>& shared);
+  // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
+  // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.
+  void check_pivots(const LowerCsc& a) const;
+  // The Takahashi step of supernode sn: fills its block of Z (out, the layout of its block of L)
+  // from L and the blocks of its ancestors (block[a] for every ancestor a).
+  void selinv_supernode(int64_t sn, const double* const* block, double* out, cholesky_detail::SelInvBuffers& buf) const;
+  // Z = (L L^T)^-1 on the pattern of L, supernode by supernode; take(sn, z_sn) is called once per
+  // supernode (on any worker thread) while its block is alive, to copy out what the caller needs.
+  void selected_inverse(int threads, const FractionProgress& progress,
+                        const std::function<void(int64_t, const double*)>& take) const;
+};
+
+}  // namespace tw::fem
