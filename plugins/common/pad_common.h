@@ -25,7 +25,10 @@ static inline const char* tw_skip_space(const char* s) {
 }
 
 /* Parses a flat JSON object of numbers into settings (unknown keys and bad values are errors);
- * NULL or "" means all defaults. Returns 0, or 1 with a message. */
+ * NULL or "" means all defaults. Returns 0, or 1 with a message. One loop, no recursion: any
+ * nesting (a value that is an object or array) is refused as "needs a finite number", so deep
+ * input cannot overflow the stack. The plugins stay plain C on plugin.h alone, so they keep this
+ * reader rather than the library's nlohmann/json (base/json.hpp). */
 static inline int tw_parse_settings(const char* json, tw_setting* settings, int count, char* message,
                              size_t message_size) {
   if (!json || !*tw_skip_space(json)) return 0;

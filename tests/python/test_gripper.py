@@ -143,3 +143,16 @@ def test_same_seed_same_ranking(maps):
     assert [x.vertices.tolist() for x in a] == [x.vertices.tolist() for x in b]
     assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
     assert a.provenance["seed"] == 3 and a.provenance["contact_model"]["name"] == "flat_pad"
+
+
+def test_plan_reports_progress_and_a_true_return_cancels():
+    from thinwall import shapes
+    mesh, thickness = shapes.cylinder(resolution=32)
+    smap = thinwall.Model(mesh, thickness=thickness).stiffness_map(force=10.0)
+    g = thinwall.Gripper.from_urdf(ROOT / "grippers" / "parallel_pad" / "parallel_pad.urdf")
+    seen = []
+    thinwall.plan(smap, g, top=3, max_pairs=40, progress=lambda f, stage: seen.append((f, stage)) and False)
+    assert seen and seen[0][0] == 0.0 and seen[-1][0] == 1.0
+    assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:]))
+    with pytest.raises(thinwall.CancelledError):
+        thinwall.plan(smap, g, top=3, max_pairs=40, progress=lambda f, stage: True)

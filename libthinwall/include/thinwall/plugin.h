@@ -67,6 +67,9 @@ typedef struct tw_contact_result {
 /* The table a plugin returns from tw_plugin_entry. Functions return 0 on success. */
 typedef struct tw_contact_plugin {
   uint32_t abi_version;     /* TW_PLUGIN_ABI_VERSION the plugin was built against */
+  /* uint32_t where every other struct_size is size_t: it sits after abi_version in the first
+   * 8 bytes of the table, and widening it would move every later field (a new plugin ABI major
+   * version refusing every plugin built so far) for no gain: a table is never 4 GiB. */
   uint32_t struct_size;     /* sizeof(tw_contact_plugin) the plugin was built against */
   const char* name;         /* short unique name, e.g. "flat_pad" */
   const char* description;  /* one line */

@@ -8,7 +8,10 @@
  *    immutable after creation and safe to read from several threads at once;
  *  - arrays are row-major (pointer, count) of double / int32_t; views returned by the library
  *    stay valid while the handle lives; SI units everywhere (metres, newtons, pascals);
- *  - long calls take a tw_progress_fn; a non-zero return cancels with TW_ERR_CANCELLED.
+ *  - long calls take a tw_progress_fn; a non-zero return cancels with TW_ERR_CANCELLED;
+ *  - pointers may be NULL only where the comment says so ("may be NULL", "or NULL", "NULL =
+ *    ..."); an options pointer that may be NULL means the defaults; any other NULL is refused
+ *    with TW_ERR_INVALID_ARGUMENT naming the argument; tw_*_release accepts NULL.
  * No call aborts, exits or prints, and no C++ exception crosses this boundary.
  */
 #ifndef THINWALL_THINWALL_H
@@ -30,6 +33,7 @@ extern "C" {
 #endif
 
 /*---- Version ---------------------------------------------------------------------------------*/
+/* Which ABI a caller was compiled against, and which library it runs on. */
 
 #define TW_VERSION_MAJOR 0
 #define TW_VERSION_MINOR 1
@@ -43,6 +47,7 @@ TW_API int tw_version(void);
 TW_API const char* tw_version_string(void);
 
 /*---- Errors ----------------------------------------------------------------------------------*/
+/* Status codes of every fallible call and the message of the last failure. */
 
 typedef enum tw_status {
   TW_OK = 0,
@@ -67,6 +72,7 @@ TW_API const char* tw_status_name(tw_status status);
 typedef int (*tw_progress_fn)(void* user, double fraction, const char* stage);
 
 /*---- Mesh: loading, cleaning, remeshing ------------------------------------------------------*/
+/* Triangle meshes from files or arrays, welded, oriented and remeshed, with their report. */
 
 typedef struct tw_mesh_s* tw_mesh;
 
@@ -151,6 +157,7 @@ TW_API tw_status tw_mesh_get_report(tw_mesh mesh, tw_mesh_report* report);
 TW_API tw_status tw_mesh_hash(tw_mesh mesh, char out[17]);
 
 /*---- Mesh: neighbourhoods and ray casts ------------------------------------------------------*/
+/* Queries on a mesh: vertices within a radius, and antipodes for paired pinch loads. */
 
 typedef struct tw_neighbours_s* tw_neighbours;
 
@@ -193,6 +200,7 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
                                    int32_t* rule);
 
 /*---- Materials and finite element model ------------------------------------------------------*/
+/* The factored thin-shell model of a mesh: material, thickness, fixture; displacements, coupling. */
 
 typedef struct tw_model_s* tw_model;
 
@@ -212,7 +220,7 @@ typedef struct tw_model_options {
   double up[3];                  /* (0, 0, 1) */
   double base_tolerance;         /* metres; 0 = 1e-3 x extent along up */
   tw_antipode_options antipodes; /* how each vertex's load partner is found (paired loads) */
-  int threads;                   /* 0 = all cores */
+  int threads;                   /* 0 = all cores; clamped to the machine */
 } tw_model_options;
 
 typedef struct tw_model_info {
@@ -252,6 +260,7 @@ TW_API tw_status tw_model_coupling(tw_model model, int32_t k, const int32_t* ids
                                    const double* directions, double* normal, double* block);
 
 /*---- Stiffness map ---------------------------------------------------------------------------*/
+/* Per-vertex stiffness under paired pinch loads, computed once and cached in .twmap files. */
 
 typedef struct tw_stiffness_map_s* tw_stiffness_map;
 
@@ -266,7 +275,7 @@ typedef struct tw_stiffness_options {
   double force;   /* grasp force F (N) of the paired load; 10 */
   int method;     /* tw_map_method; TW_MAP_AUTO */
   int block_size; /* right-hand sides per block for TW_MAP_BLOCKED_SOLVES; 32 */
-  int threads;    /* 0 = all cores */
+  int threads;    /* 0 = all cores; clamped to the machine */
 } tw_stiffness_options;
 
 /* Flags of a stiffness-map vertex. */
@@ -315,7 +324,8 @@ TW_API tw_status tw_stiffness_map_compliance(tw_stiffness_map map, const double*
 /* Provenance as a JSON object (mesh hash, material, thickness, fixture, options, version). */
 TW_API tw_status tw_stiffness_map_provenance(tw_stiffness_map map, const char** json);
 
-/*---- Scores (issue 4) ------------------------------------------------------------------------*/
+/*---- Scores ----------------------------------------------------------------------------------*/
+/* The paper's per-vertex score maps S_d, S_n, S_c, S_h and their product S_G. */
 
 /* Which points form the neighbourhood N_d(x) of the contact and curvature scores. */
 typedef enum tw_neighbourhood {
@@ -337,7 +347,7 @@ typedef struct tw_score_options {
   double up[3];          /* up axis of the height bias (normalised here); (0, 0, 1) */
   double curvature_unit; /* length unit of the fitted quadric's coefficients (m); 1e-3 = mm */
   int neighbourhood;     /* tw_neighbourhood; TW_NEIGHBOURHOOD_PATCH */
-  int threads;           /* 0 = all cores */
+  int threads;           /* 0 = all cores; clamped to the machine */
 } tw_score_options;
 
 /* Fill score options with the defaults above. */
@@ -347,7 +357,8 @@ TW_API void tw_score_options_default(tw_score_options* options);
 TW_API tw_status tw_score_maps(tw_stiffness_map map, const tw_score_options* options, double* S_d,
                                double* S_n, double* S_c, double* S_h, double* S_G);
 
-/*---- Grasps (issue 4, extended by issue 5) ----------------------------------------------------*/
+/*---- Grasps -----------------------------------------------------------------------------------*/
+/* Ranked grasp sets (point contacts or a gripper) and the accessors of one grasp. */
 
 typedef struct tw_grasp_set_s* tw_grasp_set;
 
@@ -408,7 +419,8 @@ TW_API tw_status tw_grasp_set_joints(tw_grasp_set set, int32_t i, int32_t* count
 /* Provenance of the set as a JSON object (map provenance, options, candidate counts, version). */
 TW_API tw_status tw_grasp_set_provenance(tw_grasp_set set, const char** json);
 
-/*---- Gripper (issue 5) -----------------------------------------------------------------------*/
+/*---- Gripper ---------------------------------------------------------------------------------*/
+/* Grippers from URDF: kinematics, the derived parallel jaw, collision and distance queries. */
 
 typedef struct tw_gripper_s* tw_gripper;
 
@@ -507,7 +519,8 @@ TW_API tw_status tw_gripper_collides(tw_gripper gripper, tw_mesh mesh, const dou
 TW_API tw_status tw_gripper_distance(tw_gripper gripper, tw_mesh mesh, const double pose[16], double width,
                                      int32_t link, double* distance, int32_t* nearest_link);
 
-/*---- Plugins (issue 5) -----------------------------------------------------------------------*/
+/*---- Plugins ---------------------------------------------------------------------------------*/
+/* Contact-patch plugins: discovery, loading, and one contact patch for testing. */
 
 typedef struct tw_plugin_s* tw_plugin;
 
@@ -540,7 +553,8 @@ TW_API tw_status tw_plugin_folders(const char** folders);
 TW_API tw_status tw_plugin_contact_patch(tw_plugin plugin, const char* config_json,
                                          const tw_contact_query* query, tw_contact_result* result);
 
-/*---- Planner (issue 5) -----------------------------------------------------------------------*/
+/*---- Planner ---------------------------------------------------------------------------------*/
+/* Ranked, collision-free gripper poses on a stiffness map. */
 
 /* Options of the gripper planner (rank.max_width is ignored: the gripper's range applies). */
 typedef struct tw_plan_options {
@@ -556,7 +570,7 @@ typedef struct tw_plan_options {
                                gripper whose pad faces have no area) */
   const char* contact_config; /* JSON settings of the plugin; NULL = its defaults */
   int32_t max_pairs;        /* antipodal pairs tried, best point-contact score first; 0 = all */
-  int threads;              /* 0 = all cores */
+  int threads;              /* 0 = all cores; clamped to the machine */
   int ground;               /* 1: the object stands on the plane through its lowest vertex along
                                rank.scores.up, which the gripper may not reach below (pre-grasp,
                                approach and closed); 0: free space all around; 1 */
