@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include <nlohmann/json.hpp>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/json.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"
 
@@ -36,7 +36,7 @@ double self_pinch_share(const Mesh& mesh, const Model& model, const WallAnalysis
 // The model's provenance with the surface model and the measured wall added.
 std::string with_surface(const std::string& provenance, const Model& model, const WallAnalysis& walls,
                          const SurfaceSettings& s, const Mesh& user_mesh) {
-  nlohmann::json j = nlohmann::json::parse(provenance);
+  json::Json j = json::parse(provenance, "model provenance");
   j["surface"] = {{"model", surface_name(model.info.surface)},
                   {"requested", surface_name(s.surface)},
                   {"wall_summary", walls.summary},
@@ -53,7 +53,7 @@ std::string with_surface(const std::string& provenance, const Model& model, cons
     j["surface"]["midsurface_vertices"] = model.mesh->vertex_count();
     j["mesh_hash"] = user_mesh.hash;  // the map lives on the user's mesh
   }
-  return j.dump();
+  return json::dump(j);
 }
 
 // Per mid-surface vertex: the user's thickness field at the nearest outer-face vertex.
@@ -74,7 +74,7 @@ std::vector<double> carried_field(const Mesh& user, const MidSurface& mid, const
 // The transfer from the mid-surface back to the user's mesh: anchors, partners across the
 // object (rays crossing every face without an outer vertex), flags.
 std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid, tw_antipode_options antipodes,
-                                             double max_wall) {
+                                             double max_wall, int threads) {
   const int32_t nv = user->vertex_count();
   auto t = std::make_shared<SurfaceTransfer>();
   t->user_mesh = user;
@@ -96,7 +96,7 @@ std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid
   }
   // A partner across the object lies beyond the wall: nearer hits are the wall itself.
   antipodes.min_distance = std::max(antipodes.min_distance, max_wall);
-  compute_antipodes(*user, antipodes, t->partner.data(), nullptr, nullptr, t->rule.data(), &outer);
+  compute_antipodes(*user, antipodes, t->partner.data(), nullptr, nullptr, t->rule.data(), threads, &outer);
   return t;
 }
 
@@ -134,7 +134,7 @@ ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, cons
   } else {
     report_progress(progress, user, 0.02, "model: mid-surface");
     const MidSurface mid = midsurface_of(*mesh, walls, s);
-    std::shared_ptr<SurfaceTransfer> transfer = transfer_of(mesh, mid, options.antipodes, s.walls.max_wall);
+    std::shared_ptr<SurfaceTransfer> transfer = transfer_of(mesh, mid, options.antipodes, s.walls.max_wall, options.threads);
     LoadPairs pairs;
     for (int32_t v = 0; v < mesh->vertex_count(); ++v) {
       const int32_t p = transfer->partner[std::size_t(v)];
