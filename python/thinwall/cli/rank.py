@@ -5,8 +5,6 @@ Each contact model is one entry of PLANNERS: a function (args, smap, score keywo
 """
 from __future__ import annotations
 
-import json
-
 from ..units import parse_quantity
 from .scores import add_score_arguments, score_keywords
 
@@ -94,8 +92,9 @@ def run(args) -> int:
     if grasps:
         print(grasps.table())
     if args.json:
-        with open(args.json, "w") as out:
-            json.dump(grasps.to_dict(), out, indent=1)
+        from ..export import grasps_document, save_document
+        save_document(grasps_document(grasps, getattr(args, "loaded_gripper", None), map_file=args.map,
+                                      up=keywords.get("up", (0, 0, 1))), args.json)
         print(f"wrote {args.json}")
     if args.png:
         from ..plot import score_figure
