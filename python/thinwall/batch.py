@@ -249,18 +249,17 @@ def _build_model(task, threads, memory_limit, timings):
     return model, vertices
 
 
-def _worker_budget() -> tuple:
-    """(threads, memory limit) of one task on the Dask worker running it, or (0, 0) outside."""
+def _worker_memory_limit() -> int:
+    """The memory limit of one task on the Dask worker running it (its memory limit over its
+    threads), or 0 outside a worker or without a limit."""
     try:
         from distributed import get_worker
         worker = get_worker()
     except (ImportError, ValueError):
-        return 0, 0
-    state = getattr(worker, "state", worker)
-    nthreads = max(1, int(state.nthreads))
-    manager = getattr(worker, "memory_manager", None)
-    limit = getattr(manager, "memory_limit", None) or 0
-    return max(1, (os.cpu_count() or 1) // nthreads), int((limit or 0) // nthreads)
+        return 0
+    nthreads = max(1, int(getattr(worker, "state", worker).nthreads))
+    limit = getattr(getattr(worker, "memory_manager", None), "memory_limit", None) or 0
+    return int(limit // nthreads)
 
 
 def process(task: dict) -> dict:
@@ -269,10 +268,9 @@ def process(task: dict) -> dict:
     from .stiffness_map import StiffnessMap
     start = time.perf_counter()
     threads, memory_limit = task.get("threads", 0), task.get("memory_limit", 0)
-    if task.get("on_cluster"):  # the worker's own budget unless the batch fixed the threads
-        cluster_threads, cluster_limit = _worker_budget()
-        threads = threads if task.get("threads_fixed") else cluster_threads
-        memory_limit = memory_limit or cluster_limit
+    if task.get("on_cluster"):  # one thread per Dask thread unless the batch fixed the threads
+        threads = threads if task.get("threads_fixed") else 1
+        memory_limit = memory_limit or _worker_memory_limit()
     folder = Path(task["output"]) / task["name"]
     timings, outputs = {}, {}
     row = {"name": task["name"], "path": task["path"], "input_hash": task["input_hash"],
@@ -382,14 +380,17 @@ def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", t
                 "grippers": list(grippers), "top": int(top), "formats": list(formats),
                 "figure": bool(figure), "max_width": float(max_width)}
     tasks = make_tasks(read_inputs(inputs), output, defaults)
-    budget, memory_limit = _budgets(max(1, workers), threads, memory_limit)
+    budget, limit = _budgets(1 if scheduler else max(1, workers), threads, memory_limit)
+    if scheduler and memory_limit is None:
+        limit = 0  # each Dask worker applies its own memory limit
+
     summary = Summary()
     db = _index.Index(output / _index.FILENAME)
     try:
         todo = []
         for number, task in enumerate(tasks):
             task.update(params_hash=params_hash(task["params"]), threads=budget,
-                        threads_fixed=bool(threads), memory_limit=memory_limit, object_id=number)
+                        threads_fixed=bool(threads), memory_limit=limit, object_id=number)
             try:
                 task["input_hash"] = _file_hash(task["path"])
             except OSError as exc:
@@ -411,8 +412,8 @@ def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", t
             summary.done += row["status"] == "done"
             summary.failed += row["status"] == "failed"
             if bar is not None:
+                bar.set_postfix_str(f"{row['name']} {row['status']}", refresh=False)
                 bar.update(1)
-                bar.set_postfix_str(f"{row['name']} {row['status']}")
             if on_result is not None:
                 on_result(row)
         if bar is not None:

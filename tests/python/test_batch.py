@@ -148,3 +148,10 @@ def test_manifest_errors_name_the_file_and_line(tmp_path):
         batch.read_inputs(manifest)
     with pytest.raises(ValueError, match="export formats need grasps"):
         batch.run(tmp_path, tmp_path / "out", formats=["acronym"])
+
+
+def test_two_local_worker_processes_give_the_same_index_and_outputs(reference, database, tmp_path):
+    summary = batch.run(database, tmp_path, workers=2, **OPTIONS)
+    assert summary.failed == 1 and summary.done == len(summary.rows) - 1
+    assert index_rows(tmp_path) == index_rows(reference[0])
+    assert output_files(tmp_path) == output_files(reference[0])
