@@ -308,12 +308,13 @@ def _budgets(workers: int, threads: int | None, memory_limit: int | None) -> tup
     return threads, int(memory_limit)
 
 
-def _local_results(tasks, workers):
-    """Yield each task's result row as it finishes, in ``workers`` spawned processes (a worker
-    that dies takes only its own task down: the rest are re-run one per fresh process)."""
+def _local_results(tasks, workers, function=process):
+    """Yield each task's result row (``function(task)``, by default :func:`process`) as it
+    finishes, in ``workers`` spawned processes (a worker that dies takes only its own task
+    down: the tasks the broken pool left are re-run one per fresh process)."""
     if workers <= 1:
         for task in tasks:
-            yield process(task)
+            yield function(task)
         return
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -321,7 +322,7 @@ def _local_results(tasks, workers):
     context = multiprocessing.get_context("spawn")
     orphans = []
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = {pool.submit(process, task): task for task in tasks}
+        futures = {pool.submit(function, task): task for task in tasks}
         for future in as_completed(futures):
             try:
                 yield future.result()
@@ -330,7 +331,7 @@ def _local_results(tasks, workers):
     for task in orphans:
         with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
             try:
-                yield pool.submit(process, task).result()
+                yield pool.submit(function, task).result()
             except BrokenProcessPool as exc:
                 yield _crashed(task, f"worker process died ({exc})")
 

@@ -155,3 +155,18 @@ def test_two_local_worker_processes_give_the_same_index_and_outputs(reference, d
     assert summary.failed == 1 and summary.done == len(summary.rows) - 1
     assert index_rows(tmp_path) == index_rows(reference[0])
     assert output_files(tmp_path) == output_files(reference[0])
+
+
+def _dies_on_b(task):
+    """A task function whose process is killed by a signal on the object named 'b'."""
+    if task["name"] == "b":
+        os.kill(os.getpid(), signal.SIGKILL)
+    return {"name": task["name"], "status": "done"}
+
+
+def test_a_worker_killed_by_a_signal_fails_only_its_own_object():
+    tasks = [{"name": n, "path": f"{n}.ply", "input_hash": "", "params_hash": "", "params": {}}
+             for n in "abc"]
+    rows = {r["name"]: r for r in batch._local_results(tasks, 2, function=_dies_on_b)}
+    assert rows["a"]["status"] == rows["c"]["status"] == "done"
+    assert rows["b"]["status"] == "failed" and "worker process died" in rows["b"]["error"]

@@ -14,19 +14,10 @@ import os
 
 import numpy as np
 
+from .._json import finite as _finite
+
 FORMAT = "thinwall.grasps"
 VERSION = 1
-
-
-def _finite(value):
-    """JSON has no infinity: non-finite floats become None, recursively."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    return value
 
 
 def _gripper_section(gripper) -> dict | None:
