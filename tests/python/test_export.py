@@ -88,6 +88,10 @@ def test_acronym_layout_and_fingers_on_the_contacts(document, tmp_path):
                       np.stack([width / 2, np.zeros_like(width), np.full_like(width, PANDA_DEPTH)], 1)], 1)
     fingers = np.einsum("nij,nkj->nki", transforms[:, :3, :3], local) + transforms[:, None, :3, 3]
     fingers_near_contacts(fingers, a["contacts"])
+    with h5py.File(export.export(document, "acronym", tmp_path / "s.h5", success_from_feasible=True)) as f:
+        success = np.array(f["grasps/qualities/flex/object_in_gripper"])  # acronym_tools.load_grasps reads it
+        assert "not a FleX simulation" in f["grasps/qualities/flex/object_in_gripper"].attrs["source"]
+    np.testing.assert_array_equal(success, [g["feasible"] for g in document["grasps"]])
 
 
 def test_graspnet_rows_and_fingers_on_the_contacts(document, tmp_path):

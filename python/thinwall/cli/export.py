@@ -17,6 +17,9 @@ def register(subparsers) -> None:
                         help="output file (default GRASPS.<format>.<suffix> beside the JSON)")
     parser.add_argument("--object-id", type=int, default=-1, help="graspnet object_id (default -1)")
     parser.add_argument("--frame-id", default="object", help="moveit frame of the object (default object)")
+    parser.add_argument("--acronym-success-from-feasible", action="store_true",
+                        help="acronym: also write grasps/qualities/flex/object_in_gripper as 1 where "
+                             "the force window is non-empty (for readers that need it; not a simulation)")
     parser.set_defaults(run=run)
 
 
@@ -25,7 +28,8 @@ def run(args) -> int:
     document = export.load_document(args.grasps)
     path = args.output or export.default_path(args.grasps, args.format)
     options = {"graspnet": {"object_id": args.object_id},
-               "moveit": {"object_frame": args.frame_id}}.get(args.format, {})
+               "moveit": {"object_frame": args.frame_id},
+               "acronym": {"success_from_feasible": args.acronym_success_from_feasible}}.get(args.format, {})
     export.export(document, args.format, path, **options)
     print(f"{args.grasps}: {len(document['grasps'])} grasps written to {path} ({args.format})")
     return 0

@@ -3,8 +3,9 @@
 ``object/file``, ``object/scale``), with thinwall's qualities under
 ``grasps/qualities/thinwall/{S_G,S_d,S_n,S_c,S_h}`` and its ``grasps/width`` (m) and
 ``grasps/force_window`` (N,2; N, +inf for an unbounded end). ACRONYM's own
-``grasps/qualities/flex/object_in_gripper`` is a simulation result thinwall does not produce
-and is not written."""
+``grasps/qualities/flex/object_in_gripper`` is a FleX simulation result thinwall does not
+produce: it is written only on request (``success_from_feasible=True``: 1 where the force window
+is non-empty, with an attribute saying so), for readers such as ``load_grasps`` that need it."""
 from __future__ import annotations
 
 import numpy as np
@@ -15,7 +16,7 @@ from .frames import PANDA_IN_GRASP, from_consumer, to_consumer
 SCORES = ("S_G", "S_d", "S_n", "S_c", "S_h")
 
 
-def write(document: dict, path) -> None:
+def write(document: dict, path, success_from_feasible=False) -> None:
     """Write the document's grasps as ACRONYM-style HDF5 at ``path``."""
     import h5py
     a = arrays(document)
@@ -25,6 +26,10 @@ def write(document: dict, path) -> None:
             f[f"grasps/qualities/thinwall/{name}"] = a[name]
         f["grasps/width"] = a["widths"]
         f["grasps/force_window"] = a["force_window"]
+        if success_from_feasible:
+            flags = np.array([bool(g.get("feasible")) for g in document["grasps"]], dtype=np.int64)
+            label = f.create_dataset("grasps/qualities/flex/object_in_gripper", data=flags)
+            label.attrs["source"] = "thinwall: force window non-empty (not a FleX simulation)"
         f["object/file"] = document["object"].get("file") or ""
         f["object/scale"] = float(document["object"].get("scale", 1.0))
         gripper = document.get("gripper") or {}

@@ -1,8 +1,10 @@
 """MoveIt ``moveit_msgs/Grasp`` messages as YAML (``.yaml``/``.yml``) or JSON (``.json``), with
 ROS 1 field names (``header.stamp.secs``), no ROS needed.
 
-Per grasp: ``grasp_pose`` (PoseStamped: the gripper's root link in the object frame, quaternion
-x y z w; point contacts: the grasp frame), ``pre_grasp_posture`` / ``grasp_posture``
+Per grasp: ``grasp_pose`` (PoseStamped, quaternion x y z w: the pose of the end effector's
+"parent_link" as moveit_msgs/Grasp defines it; thinwall knows the gripper's root link, so
+``parent_in_root`` gives that parent link in the root frame, identity when the root is the parent;
+point contacts: the grasp frame), ``pre_grasp_posture`` / ``grasp_posture``
 (JointTrajectory by URDF joint name, one point each, mimic joints included),
 ``pre_grasp_approach`` (along the gripper's approach axis, in the root link's frame) and
 ``post_grasp_retreat`` (along the object's up axis, in the object frame), ``grasp_quality`` = S_G,
@@ -50,8 +52,11 @@ def _pose(matrix) -> dict:
 
 
 def messages(document: dict, object_frame="object", object_id="object",
-             approach_distance=APPROACH_DISTANCE, retreat_distance=RETREAT_DISTANCE) -> list:
-    """The document's grasps as a list of moveit_msgs/Grasp dictionaries."""
+             approach_distance=APPROACH_DISTANCE, retreat_distance=RETREAT_DISTANCE,
+             parent_in_root=None) -> list:
+    """The document's grasps as a list of moveit_msgs/Grasp dictionaries; ``parent_in_root``
+    (4x4) is the end effector's parent link in the gripper's root frame (default identity)."""
+    parent = np.eye(4) if parent_in_root is None else np.asarray(parent_in_root, dtype=float)
     gripper = document.get("gripper") or {}
     names = gripper.get("joint_names", [])
     root = gripper.get("root_link", object_frame)
@@ -64,7 +69,7 @@ def messages(document: dict, object_frame="object", object_id="object",
             "id": f"{object_id}#{rank}",
             "pre_grasp_posture": _trajectory(g.get("pre_grasp_joints") or {}, names, 0.0),
             "grasp_posture": _trajectory(g.get("joints") or {}, names, 0.5),
-            "grasp_pose": {"header": _header(object_frame), "pose": _pose(g["pose"])},
+            "grasp_pose": {"header": _header(object_frame), "pose": _pose(np.asarray(g["pose"]) @ parent)},
             "grasp_quality": float(g["scores"]["S_G"]),
             "pre_grasp_approach": _translation(root if gripper else object_frame, approach, approach_distance),
             "post_grasp_retreat": _translation(object_frame, up, retreat_distance),
