@@ -180,11 +180,12 @@ def _grasps(smap, spec, params, threads):
     return plan(smap, gripper, force=params["force"], top=params["top"], threads=threads, up=up), gripper
 
 
-def _write_grasps(task, smap, folder, threads, outputs, timings) -> float | None:
-    """Rank grasps for every requested gripper; write the JSON and each format. Best S_G."""
+def _write_grasps(task, smap, folder, threads, outputs, timings) -> tuple:
+    """Rank grasps for every requested gripper; write the JSON and each format. Returns the
+    best S_G (None without grasps) and the first gripper's (grasps, gripper) for the figure."""
     from . import export
     params = task["params"]
-    best = None
+    best, first = None, ((), None)
     clock = time.perf_counter()
     for spec in params["grippers"]:
         grasps, gripper = _grasps(smap, spec, params, threads)
@@ -203,10 +204,10 @@ def _write_grasps(task, smap, folder, threads, outputs, timings) -> float | None
             outputs[f"{fmt}:{label}"] = path
         if grasps:
             best = max(best or 0.0, grasps[0].S_G)
-        if params["figure"] and "figure" not in outputs:
-            outputs["figure"] = _figure(smap, grasps, gripper, folder / f"{task['name']}.png", params)
+        if spec == params["grippers"][0]:
+            first = (grasps, gripper)
     timings["grasps"] = time.perf_counter() - clock
-    return best
+    return best, first
 
 
 def _figure(smap, grasps, gripper, path, params) -> str:
@@ -286,7 +287,9 @@ def process(task: dict) -> dict:
         outputs["twmap"] = str(folder / f"{task['name']}.twmap")
         smap.save(outputs["twmap"])
         timings["map"] = time.perf_counter() - clock
-        row["best_S_G"] = _write_grasps(task, smap, folder, threads, outputs, timings)
+        row["best_S_G"], (grasps, gripper) = _write_grasps(task, smap, folder, threads, outputs, timings)
+        if task["params"]["figure"]:
+            outputs["figure"] = _figure(smap, grasps, gripper, folder / f"{task['name']}.png", task["params"])
     except MemoryError as exc:
         row.update(status="failed", error=str(exc) or "out of memory")
     except Exception as exc:  # noqa: BLE001 -- failure isolation: every error becomes the row's message
