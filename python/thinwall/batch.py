@@ -284,8 +284,8 @@ def process(task: dict) -> dict:
         clock = time.perf_counter()
         smap = StiffnessMap.compute(model, force=task["params"]["force"], threads=threads)
         del model
+        smap.save(folder / f"{task['name']}.twmap")
         outputs["twmap"] = str(folder / f"{task['name']}.twmap")
-        smap.save(outputs["twmap"])
         timings["map"] = time.perf_counter() - clock
         row["best_S_G"], (grasps, gripper) = _write_grasps(task, smap, folder, threads, outputs, timings)
         if task["params"]["figure"]:
@@ -378,16 +378,16 @@ def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", t
     if formats and not grippers:
         raise ValueError("export formats need grasps: add --gripper point or --gripper URDF")
     output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
     defaults = {"scale": scale, "material": material, "thickness": thickness, "fixture": fixture,
                 "up": [float(u) for u in up], "target_edge": target_edge, "force": float(force),
                 "grippers": list(grippers), "top": int(top), "formats": list(formats),
                 "figure": bool(figure), "max_width": float(max_width)}
-    tasks = make_tasks(read_inputs(inputs), output, defaults)
     budget, limit = _budgets(1 if scheduler else max(1, workers), threads, memory_limit)
     if scheduler and memory_limit is None:
         limit = 0  # each Dask worker applies its own memory limit
+    tasks = make_tasks(read_inputs(inputs), output, defaults)
 
+    output.mkdir(parents=True, exist_ok=True)
     summary = Summary()
     db = _index.Index(output / _index.FILENAME)
     try:

@@ -105,4 +105,5 @@ class Index:
                              f"({', '.join('?' * len(COLUMNS))})", [values[c] for c in COLUMNS])
             self._db.executemany("INSERT INTO outputs (name, kind, path, bytes) VALUES (?, ?, ?, ?)",
                                  [(result["name"], kind, os.path.relpath(path, folder), os.path.getsize(path))
-                                  for kind, path in sorted((result.get("outputs") or {}).items())])
+                                  for kind, path in sorted((result.get("outputs") or {}).items())
+                                  if os.path.isfile(path)])

@@ -148,6 +148,9 @@ def test_manifest_errors_name_the_file_and_line(tmp_path):
         batch.read_inputs(manifest)
     with pytest.raises(ValueError, match="export formats need grasps"):
         batch.run(tmp_path, tmp_path / "out", formats=["acronym"])
+    cores = os.cpu_count()
+    with pytest.raises(ValueError, match=f"--workers {cores} x --threads 2 exceeds the {cores} cores"):
+        batch.run(tmp_path, tmp_path / "out", workers=cores, threads=2)
 
 
 def test_two_local_worker_processes_give_the_same_index_and_outputs(reference, database, tmp_path):
