@@ -145,7 +145,7 @@ def make_tasks(entries, output, defaults: dict) -> list:
         params = {key: entry.get(key, defaults.get(key)) for key in
                   ("scale", "material", "thickness", "fixture", "up", "target_edge")}
         params.update({key: defaults.get(key) for key in
-                       ("force", "grippers", "top", "formats", "figure", "max_width")})
+                       ("force", "grippers", "top", "formats", "figure", "max_width", "gripper_files")})
         for key in ("thickness", "target_edge"):  # canonical metres: '0.35mm' and 3.5e-4 match
             if isinstance(params[key], str):
                 params[key] = parse_quantity(params[key], "length")
@@ -155,6 +155,20 @@ def make_tasks(entries, output, defaults: dict) -> list:
         tasks.append({"name": name, "path": entry["path"], "output": str(Path(output).resolve()),
                       "params": params})
     return tasks
+
+
+def gripper_files(grippers) -> dict:
+    """SHA-256 of each gripper's URDF and of its override file (``<stem>.gripper.json``) when
+    present, by path: a changed gripper makes its objects' rows out of date."""
+    out = {}
+    for spec in grippers:
+        if spec == "point":
+            continue
+        urdf = Path(spec).resolve()
+        for path in (urdf, urdf.with_name(urdf.stem + ".gripper.json")):
+            if path.is_file():
+                out[str(path)] = _file_hash(path)
+    return out
 
 
 def params_hash(params: dict) -> str:
@@ -381,7 +395,8 @@ def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", t
     defaults = {"scale": scale, "material": material, "thickness": thickness, "fixture": fixture,
                 "up": [float(u) for u in up], "target_edge": target_edge, "force": float(force),
                 "grippers": list(grippers), "top": int(top), "formats": list(formats),
-                "figure": bool(figure), "max_width": float(max_width)}
+                "figure": bool(figure), "max_width": float(max_width),
+                "gripper_files": gripper_files(grippers)}
     budget, limit = _budgets(1 if scheduler else max(1, workers), threads, memory_limit)
     if scheduler and memory_limit is None:
         limit = 0  # each Dask worker applies its own memory limit
