@@ -173,3 +173,14 @@ def test_a_worker_killed_by_a_signal_fails_only_its_own_object():
     rows = {r["name"]: r for r in batch._local_results(tasks, 2, function=_dies_on_b)}
     assert rows["a"]["status"] == rows["c"]["status"] == "done"
     assert rows["b"]["status"] == "failed" and "worker process died" in rows["b"]["error"]
+
+
+def test_csv_manifest_and_folder_give_the_tasks_of_the_same_parameters(tmp_path):
+    mesh, _field = shapes.cylinder()
+    mesh.save(tmp_path / "can.ply")
+    (tmp_path / "m.csv").write_text("path,thickness,up,scale\ncan.ply,0.35mm,0 0 1,1\n")
+    defaults = dict(thickness=3.5e-4, up=[0.0, 0.0, 1.0], force=10.0, scale=1.0)
+    from_csv = batch.make_tasks(batch.read_inputs(tmp_path / "m.csv"), tmp_path / "out", defaults)
+    from_folder = batch.make_tasks(batch.read_inputs(tmp_path), tmp_path / "out", defaults)
+    assert [t["name"] for t in from_csv] == [t["name"] for t in from_folder] == ["can"]
+    assert batch.params_hash(from_csv[0]["params"]) == batch.params_hash(from_folder[0]["params"])
