@@ -7,22 +7,22 @@ each converted from thinwall's grasp frame (DESIGN.md §7) to the consumer's own
 """
 from __future__ import annotations
 
+import importlib
 import os
 
-from . import acronym, contact_graspnet, graspnet, moveit
 from ._atomic import atomic_output
 from .document import (FORMAT, VERSION, arrays, check_document, grasps_document, load_document,
                        save_document)
 
-# format name -> (module, default file suffix)
-FORMATS = {"acronym": (acronym, ".h5"), "graspnet": (graspnet, ".npy"),
-           "contact_graspnet": (contact_graspnet, ".npz"), "moveit": (moveit, ".yaml")}
+# format name -> (its module in this package, imported on first use; default file suffix)
+FORMATS = {"acronym": ("acronym", ".h5"), "graspnet": ("graspnet", ".npy"),
+           "contact_graspnet": ("contact_graspnet", ".npz"), "moveit": ("moveit", ".yaml")}
 
 
 def _module(format):
     if format not in FORMATS:
         raise ValueError(f"unknown export format '{format}' (known: {', '.join(FORMATS)})")
-    return FORMATS[format][0]
+    return importlib.import_module(f".{FORMATS[format][0]}", __name__)
 
 
 def default_path(grasps_json, format) -> str:

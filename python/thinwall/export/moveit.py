@@ -16,7 +16,6 @@ import json
 import math
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 APPROACH_DISTANCE = 0.05   # the planner's default approach_distance (m)
 RETREAT_DISTANCE = 0.10
@@ -45,6 +44,7 @@ def _translation(frame_id: str, direction, desired: float) -> dict:
 
 
 def _pose(matrix) -> dict:
+    from scipy.spatial.transform import Rotation
     m = np.asarray(matrix, dtype=float)
     qx, qy, qz, qw = Rotation.from_matrix(m[:3, :3]).as_quat()
     return {"position": {"x": float(m[0, 3]), "y": float(m[1, 3]), "z": float(m[2, 3])},
@@ -92,6 +92,7 @@ def write(document: dict, path, **options) -> None:
 
 def pose_matrix(pose: dict) -> np.ndarray:
     """4x4 matrix of a geometry_msgs/Pose dictionary."""
+    from scipy.spatial.transform import Rotation
     q = pose["orientation"]
     out = np.eye(4)
     out[:3, :3] = Rotation.from_quat([q["x"], q["y"], q["z"], q["w"]]).as_matrix()
