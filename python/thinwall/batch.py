@@ -194,6 +194,13 @@ def _grasps(smap, spec, params, threads):
     return plan(smap, gripper, force=params["force"], top=params["top"], threads=threads, up=up), gripper
 
 
+def _export_options(task, fmt) -> dict:
+    """The object's id in a format: graspnet's object_id is the manifest row, MoveIt's
+    allowed_touch_objects and grasp ids use the object's name."""
+    return {"graspnet": {"object_id": task.get("object_id", -1)},
+            "moveit": {"object_id": task["name"]}}.get(fmt, {})
+
+
 def _write_grasps(task, smap, folder, threads, outputs, timings) -> tuple:
     """Rank grasps for every requested gripper; write the JSON and each format. Returns the
     best S_G (None without grasps) and the first gripper's (grasps, gripper) for the figure."""
@@ -213,8 +220,7 @@ def _write_grasps(task, smap, folder, threads, outputs, timings) -> tuple:
         outputs[f"grasps:{label}"] = json_path
         for fmt in params["formats"]:
             path = export.default_path(json_path, fmt)
-            export.export(document, fmt, path, **({"object_id": task.get("object_id", -1)}
-                                                  if fmt == "graspnet" else {}))
+            export.export(document, fmt, path, **_export_options(task, fmt))
             outputs[f"{fmt}:{label}"] = path
         if grasps:
             best = max(best or 0.0, grasps[0].S_G)
