@@ -2,7 +2,7 @@
 grasps per gripper as JSON and export formats, an optional figure, and a SQLite index.
 
 ``run(inputs, output)`` takes a folder of meshes or a manifest (CSV or JSON lines with the
-columns path, name, scale, material, thickness, fixture, up, target_edge) and returns a
+columns path, name, scale, material, thickness, fixture, up, target_edge, surface) and returns a
 :class:`Summary`. Objects whose input hash and parameters match a finished row of the index are
 skipped; every output is written atomically and its row committed afterwards, so a killed batch
 resumes where it stopped. A failing object is recorded with its message and the batch goes on.
@@ -25,7 +25,7 @@ from . import batch_index as _index
 from .units import parse_quantity
 
 MESH_SUFFIXES = (".stl", ".obj", ".ply", ".off", ".dae", ".glb", ".gltf")
-COLUMNS = ("path", "name", "scale", "material", "thickness", "fixture", "up", "target_edge")
+COLUMNS = ("path", "name", "scale", "material", "thickness", "fixture", "up", "target_edge", "surface")
 # Peak memory of model + map, fitted above the bench/stiffness_map.py table (0.13 GiB at 2k
 # vertices, 0.58 at 12k, 2.66 at 50k) with a quarter on top: a fixed part and a per-vertex part.
 MEMORY_BASE = 160 * 2 ** 20
@@ -143,7 +143,7 @@ def make_tasks(entries, output, defaults: dict) -> list:
     tasks = []
     for entry, name in zip(entries, _unique_names(entries)):
         params = {key: entry.get(key, defaults.get(key)) for key in
-                  ("scale", "material", "thickness", "fixture", "up", "target_edge")}
+                  ("scale", "material", "thickness", "fixture", "up", "target_edge", "surface")}
         params.update({key: defaults.get(key) for key in
                        ("force", "grippers", "top", "formats", "figure", "max_width", "gripper_files")})
         for key in ("thickness", "target_edge"):  # canonical metres: '0.35mm' and 3.5e-4 match
@@ -265,7 +265,7 @@ def _build_model(task, threads, memory_limit, timings):
     model = Model(mesh, material=params["material"] or "pet",
                   thickness=params["thickness"] if params["thickness"] is not None else 3.5e-4,
                   fixture=params["fixture"] or "base", up=params["up"] or (0.0, 0.0, 1.0),
-                  threads=threads)
+                  surface=params["surface"] or "auto", threads=threads)
     timings["model"] = time.perf_counter() - clock
     return model, vertices
 
@@ -384,8 +384,8 @@ def _dask_results(tasks, scheduler):
 
 
 def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", thickness=3.5e-4,
-        fixture="base", up=(0.0, 0.0, 1.0), scale=1.0, target_edge=None, force=10.0, top=20,
-        max_width=0.085, workers=1, threads=None, memory_limit=None, scheduler=None,
+        fixture="base", up=(0.0, 0.0, 1.0), scale=1.0, target_edge=None, surface="auto", force=10.0,
+        top=20, max_width=0.085, workers=1, threads=None, memory_limit=None, scheduler=None,
         retry_failed=False, progress=False, on_result=None) -> Summary:
     """Run a batch; see the module docstring. ``grippers``: 'point' and/or URDF paths;
     ``formats``: export format names (thinwall.export.FORMATS); ``memory_limit``: bytes per task
@@ -399,7 +399,8 @@ def run(inputs, output, grippers=(), formats=(), figure=False, material="pet", t
         raise ValueError("export formats need grasps: add --gripper point or --gripper URDF")
     output = Path(output)
     defaults = {"scale": scale, "material": material, "thickness": thickness, "fixture": fixture,
-                "up": [float(u) for u in up], "target_edge": target_edge, "force": float(force),
+                "up": [float(u) for u in up], "target_edge": target_edge, "surface": surface,
+                "force": float(force),
                 "grippers": list(grippers), "top": int(top), "formats": list(formats),
                 "figure": bool(figure), "max_width": float(max_width),
                 "gripper_files": gripper_files(grippers)}

@@ -30,7 +30,7 @@ def register(subparsers) -> None:
                     "recorded with its message and the batch goes on.")
     parser.add_argument("inputs", metavar="INPUT",
                         help="folder of meshes, or a manifest (.csv or .jsonl with columns path, "
-                             "name, scale, material, thickness, fixture, up, target_edge)")
+                             "name, scale, material, thickness, fixture, up, target_edge, surface)")
     parser.add_argument("-o", "--output", required=True, metavar="OUT", help="output folder")
     parser.add_argument("--gripper", action="append", default=[], metavar="URDF|point",
                         help="rank grasps with this URDF gripper or 'point' contacts (repeatable)")
@@ -43,6 +43,8 @@ def register(subparsers) -> None:
     parser.add_argument("--up", nargs=3, type=float, default=(0.0, 0.0, 1.0), metavar=("X", "Y", "Z"))
     parser.add_argument("--scale", type=float, default=1.0, help="coordinate scale (0.001 for mm)")
     parser.add_argument("--target-edge", metavar="LENGTH", help="remesh to this edge, e.g. 5mm")
+    parser.add_argument("--surface", choices=("auto", "as_is", "midsurface"), default="auto",
+                        help="surface the shell lives on, as for `thinwall stiffness` (default auto)")
     parser.add_argument("--force", default="10N", help="grasp force (default 10N)")
     parser.add_argument("--top", type=int, default=20, help="grasps kept per gripper (default 20)")
     parser.add_argument("--max-width", default="85mm", help="point contacts' largest opening")
@@ -65,7 +67,7 @@ def run(args) -> int:
     summary = batch.run(
         args.inputs, args.output, grippers=args.gripper, formats=args.format, figure=args.figure,
         material=args.material, thickness=args.thickness, fixture=args.fixture, up=args.up,
-        scale=args.scale, target_edge=args.target_edge, force=parse_quantity(args.force, "force"),
+        scale=args.scale, target_edge=args.target_edge, surface=args.surface, force=parse_quantity(args.force, "force"),
         top=args.top, max_width=parse_quantity(args.max_width, "length"), workers=args.workers,
         threads=args.threads, scheduler=args.scheduler, retry_failed=args.retry_failed,
         memory_limit=None if args.memory_limit is None else parse_bytes(args.memory_limit),
