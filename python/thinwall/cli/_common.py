@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+from .._json import finite  # noqa: F401  (re-exported for the subcommands)
+
 BUILTIN_PREFIX = "builtin:"
 BUILTINS = ("bottle", "cup", "cylinder")
 
@@ -61,12 +63,3 @@ def mesh_and_thickness(spec: str, scale: float = 1.0, target_edge=None, thicknes
     return mesh, field if thickness is None else thickness
 
 
-def finite(value):
-    """JSON has no infinity: non-finite numbers become null (in nested dicts and lists too)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [finite(v) for v in value]
-    return value
