@@ -184,7 +184,8 @@ def _gripper_label(spec: str) -> str:
 
 def _grasps(smap, spec, params, threads):
     """(Grasps, Gripper or None) of one requested gripper: 'point' or a URDF path."""
-    from .gripper import Gripper, plan
+    from .gripper import Gripper
+    from .planner import plan
     from .scores import rank_point_contacts
     up = params["up"] or (0.0, 0.0, 1.0)
     if spec == "point":
