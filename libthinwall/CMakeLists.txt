@@ -11,6 +11,8 @@ find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_library(OPENBLAS_LIBRARY openblas REQUIRED)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+find_path(QHULL_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
 
 file(GLOB_RECURSE TW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # The sources compile once; the shared library (the product) and a static archive (for the
@@ -18,10 +20,10 @@ file(GLOB_RECURSE TW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 add_library(thinwall_objects OBJECT ${TW_SOURCES})
 target_include_directories(thinwall_objects
   PUBLIC  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
-          ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR})
+          ${CHOLMOD_INCLUDE_DIR} ${NANOFLANN_INCLUDE_DIR} ${QHULL_INCLUDE_DIR})
 target_link_libraries(thinwall_objects PUBLIC
   Eigen3::Eigen fcl urdfdom::urdfdom_model assimp::assimp embree CGAL::CGAL TBB::tbb
-  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${OPENBLAS_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+  ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${OPENBLAS_LIBRARY} ${QHULL_R_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(thinwall_objects PRIVATE
   TW_LIBRARY_VERSION="${PROJECT_VERSION}" TW_BUILD_PLUGIN_DIR="${TW_PLUGIN_OUTPUT_DIR}")
 target_compile_options(thinwall_objects PRIVATE -Wall -Wextra -Wno-unused-parameter)

@@ -37,3 +37,8 @@ __all__ += ["StiffnessMap"]
 from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
+
+# hands (issue 12)
+from .hand import Hand, HandGrasps, ferrari_canny  # noqa: E402
+
+__all__ += ["Hand", "HandGrasps", "ferrari_canny"]

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import errors
 
-HEADER_VERSION = (0, 1, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
+HEADER_VERSION = (0, 2, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
 
 c_double_p = POINTER(c_double)
 c_int32_p = POINTER(c_int32)
@@ -150,6 +150,17 @@ class PlanOptions(ctypes.Structure):
                 ("max_pairs", c_int32), ("threads", c_int), ("ground", c_int)]
 
 
+# ---- hands (issue 12): structs
+class HandPlanOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("scores", ScoreOptions), ("approaches", c_int32),
+                ("rolls", c_int32), ("spreads", c_int32), ("depths", c_int32),
+                ("clearance", c_double), ("standoff", c_double), ("tolerance", c_double),
+                ("palm_contact", c_int), ("min_contacts", c_int32), ("friction", c_double),
+                ("cone_edges", c_int32), ("epsilon_weight", c_double), ("top", c_int32),
+                ("nms_distance", c_double), ("nms_angle_deg", c_double), ("shortlist", c_int32),
+                ("seed", c_uint64), ("threads", c_int), ("ground", c_int)]
+
+
 PLUGIN_FOUND_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_char_p, POINTER(PluginInfo), c_char_p)
 
 
@@ -253,6 +264,28 @@ _FUNCTIONS = [
     ("tw_plan_options_default", [POINTER(PlanOptions)], None),
     ("tw_plan", [c_void_p, c_void_p, POINTER(PlanOptions), PROGRESS_FN, c_void_p,
                  POINTER(c_void_p)], _STATUS),
+    # ---- hands (issue 12)
+    ("tw_hand_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),
+    ("tw_hand_release", [c_void_p], None),
+    ("tw_hand_describe", [c_void_p, POINTER(c_char_p)], _STATUS),
+    ("tw_hand_joint_values", [c_void_p, c_double, c_double_p, c_double_p], _STATUS),
+    ("tw_hand_link_poses", [c_void_p, c_double_p, c_double_p], _STATUS),
+    ("tw_hand_link_surface", [c_void_p, c_int32, c_int32_p, c_int32_p, c_double_p, c_int32_p],
+     _STATUS),
+    ("tw_hand_close", [c_void_p, c_void_p, c_double_p, c_double, c_double, c_double_p, c_int32_p,
+                       c_double_p], _STATUS),
+    ("tw_hand_distance", [c_void_p, c_void_p, c_double_p, c_double_p, c_int32, c_double_p],
+     _STATUS),
+    ("tw_hand_plan_options_default", [POINTER(HandPlanOptions)], None),
+    ("tw_hand_plan", [c_void_p, c_void_p, c_void_p, POINTER(HandPlanOptions), PROGRESS_FN,
+                      c_void_p, POINTER(c_void_p)], _STATUS),
+    ("tw_hand_grasp_set_release", [c_void_p], None),
+    ("tw_hand_grasp_set_size", [c_void_p, c_int32_p], _STATUS),
+    ("tw_hand_grasp_set_json", [c_void_p, POINTER(c_char_p)], _STATUS),
+    ("tw_ferrari_canny", [c_int32, c_double_p, c_double_p, c_double, c_int32, c_double_p, c_double,
+                          c_double_p], _STATUS),
+    ("tw_model_contact_deformation", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p,
+                                      c_double_p], _STATUS),
 ]
 
 

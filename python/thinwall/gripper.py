@@ -297,7 +297,7 @@ def plugin_folders() -> list:
     return [p for p in (text.value or b"").decode().split(":") if p]
 
 
-def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8, seed=1,
+def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=None, seed=1,
          contact_config=None, pregrasp_margin=0.01, approach_distance=0.05, approach_step=0.0,
          contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, **options) -> Grasps:
     """Ranked gripper poses on a stiffness map: each :class:`thinwall.Grasp` carries the root
@@ -305,10 +305,17 @@ def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8,
     deformation and provenance. ``contact`` is a plugin name or path (default flat_pad, or
     point_tip for pads without area); ``contact_config`` a dict or JSON string of its settings;
     ``ground``: the object stands on the plane through its lowest point along ``up`` and the
-    gripper may not reach below it; other keywords are the score/rank options of :func:`thinwall.rank_point_contacts`."""
+    gripper may not reach below it; other keywords are the score/rank options of :func:`thinwall.rank_point_contacts`.
+    A :class:`thinwall.Hand` plans through :func:`thinwall.hand.plan_hand` (its keywords)."""
+    from .hand import Hand, plan_hand
+    if isinstance(gripper, Hand):
+        if approaches is not None:
+            options["approaches"] = approaches
+        return plan_hand(smap, gripper, force=force, top=top, seed=seed, threads=threads, ground=ground,
+                         **options)
     struct = _abi.options(_abi.PlanOptions, lib.tw_plan_options_default)
     struct.rank = rank_options(force, gripper.width_range[1], top, **options)
-    struct.approaches = int(approaches)
+    struct.approaches = 8 if approaches is None else int(approaches)
     for name, value in (("pregrasp_margin", pregrasp_margin), ("approach_distance", approach_distance),
                         ("approach_step", approach_step), ("contact_clearance", contact_clearance)):
         setattr(struct, name, parse_quantity(value, "length") if isinstance(value, str) else float(value))

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.collections import PolyCollection
 
-from .plot import facing_for, project_faces, render, score_figure, view_basis
+from .plot import default_facing, facing_for, project_faces, render, score_figure, view_basis
 
 
 def draw_gripper(ax, vertices, faces, basis, colour=(0.35, 0.35, 0.4), alpha=0.55):
@@ -42,4 +42,19 @@ def gripper_figure(smap, maps, grasps, gripper, path=None, title=None, up=(0.0, 
     return fig
 
 
-__all__ = ["draw_gripper", "gripper_figure", "render"]
+def hand_figure(smap, maps, grasps, hand, path=None, title=None, up=(0.0, 0.0, 1.0)):
+    """:func:`thinwall.plot.score_figure` with the hand closed at the best hand grasp over
+    panel (b) (the figure's default view)."""
+    fig = score_figure(smap, maps, (), path=None, title=title, up=up)
+    if grasps:
+        best = grasps[0]
+        vertices, faces = hand.surface(best.pose, best.joints)
+        draw_gripper(fig.axes[1], vertices, faces, view_basis(up, default_facing(up)))
+    if path is not None:
+        fig.savefig(path, dpi=110)
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+    return fig
+
+
+__all__ = ["draw_gripper", "gripper_figure", "hand_figure", "render"]

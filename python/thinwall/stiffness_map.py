@@ -60,7 +60,9 @@ class StiffnessMap:
         with Progress(progress) as callback:
             lib.tw_stiffness_map_compute(getattr(handle, "pointer", handle), byref(options),
                                          callback.fn, None, byref(out))
-        return cls(_Handle(out, lib.tw_stiffness_map_release))
+        smap = cls(_Handle(out, lib.tw_stiffness_map_release))
+        smap._model = model  # the factorization hands plan with (thinwall.hand.model_of)
+        return smap
 
     @classmethod
     def from_arrays(cls, mesh: Mesh, stiffness, partner=None, force=10.0) -> "StiffnessMap":

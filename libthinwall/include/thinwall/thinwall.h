@@ -32,7 +32,7 @@ extern "C" {
 /*---- Version ---------------------------------------------------------------------------------*/
 
 #define TW_VERSION_MAJOR 0
-#define TW_VERSION_MINOR 1
+#define TW_VERSION_MINOR 2
 #define TW_VERSION_PATCH 0
 /* The header's version as one number, MAJOR*10000 + MINOR*100 + PATCH. */
 #define TW_VERSION (TW_VERSION_MAJOR * 10000 + TW_VERSION_MINOR * 100 + TW_VERSION_PATCH)
@@ -569,6 +569,85 @@ TW_API void tw_plan_options_default(tw_plan_options* options);
  * top N; each grasp carries the root pose, width, joint values by name, scores, provenance. */
 TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan_options* options,
                          tw_progress_fn progress, void* user, tw_grasp_set* out);
+
+/*---- Hands (issue 12) ------------------------------------------------------------------------*/
+
+typedef struct tw_hand_s* tw_hand;
+typedef struct tw_hand_grasp_set_s* tw_hand_grasp_set;
+
+/* Load a URDF as a hand (fingers = serial chains from the palm, docs/grippers.md); options as for
+ * tw_gripper_load (config_path: the hand override file). TW_ERR_PARSE names what is missing. */
+TW_API tw_status tw_hand_load(const char* urdf_path, const tw_gripper_options* options, tw_hand* out);
+/* Free a hand handle (NULL is allowed). */
+TW_API void tw_hand_release(tw_hand hand);
+/* JSON view of the hand (joints, links, fingers with their closing joints and rates, spread joints,
+ * approach axis, palm centre), valid while the hand lives. */
+TW_API tw_status tw_hand_describe(tw_hand hand, const char** json);
+/* Every joint's value (joint_count doubles, mimics included) at a spread drive value and one
+ * closing drive per finger (finger_count doubles; NULL = all open). */
+TW_API tw_status tw_hand_joint_values(tw_hand hand, double spread, const double* drives, double* values);
+/* Poses of every link (link_count x 16, root frame) for every joint's value (joint_count). */
+TW_API tw_status tw_hand_link_poses(tw_hand hand, const double* values, double* link_poses);
+/* Collision surface of link i in its link frame, as tw_gripper_link_surface. */
+TW_API tw_status tw_hand_link_surface(tw_hand hand, int32_t i, int32_t* vertex_count, int32_t* face_count,
+                                      double* vertices, int32_t* faces);
+/* Close every finger (GraspIt auto-grasp) with the root at pose (object frame) and the spread
+ * drive at spread: drives (finger_count) where each finger stopped, touching (finger_count) 1 when
+ * it touches within tolerance (m), and the smallest gap of each finger (finger_count, m). */
+TW_API tw_status tw_hand_close(tw_hand hand, tw_mesh mesh, const double pose[16], double spread, double tolerance,
+                               double* drives, int32_t* touching, double* gaps);
+
+/* Smallest distance (m, 0 when touching or inside) between the mesh and link (or every link when
+ * link is -1) of the hand at pose (object frame) with every joint's value (joint_count). */
+TW_API tw_status tw_hand_distance(tw_hand hand, tw_mesh mesh, const double pose[16], const double* values,
+                                  int32_t link, double* distance);
+
+/* Options of the hand planner (docs/scores.md "Hands"). */
+typedef struct tw_hand_plan_options {
+  size_t struct_size;
+  tw_score_options scores;  /* weights, grasp force F_G per contact, up axis */
+  int32_t approaches;       /* approach directions on a sphere around the object; 48 */
+  int32_t rolls;            /* rolls about each approach; 6 */
+  int32_t spreads;          /* spread values over [0, spread range]; 3 */
+  int32_t depths;           /* back-offs from the first touch over [clearance, standoff]; 2 */
+  double clearance;         /* m; 0.002 */
+  double standoff;          /* m; 0.02 */
+  double tolerance;         /* a link nearer than this touches (m); 5e-4 */
+  int palm_contact;         /* 1: the palm may touch (power grasp); 0 */
+  int32_t min_contacts;     /* finger contacts needed; 0 = every finger */
+  double friction;          /* mu of the friction cones for epsilon; 0.5 */
+  int32_t cone_edges;       /* edges of each linearised cone; 8 */
+  double epsilon_weight;    /* ranking key S_G * epsilon^weight; 0 (S_G alone) */
+  int32_t top;              /* grasps kept; <= 0 keeps all; 10 */
+  double nms_distance;      /* suppression radius of grasp centres (m); 0.01 */
+  double nms_angle_deg;     /* and of approach axes; 30 */
+  int32_t shortlist;        /* candidates re-scored through the full coupling; 0 = max(30, 3 top) */
+  uint64_t seed;            /* phases of the sampling; 1 */
+  int threads;              /* 0 = all cores */
+  int ground;               /* 1: the hand may not reach below the object's lowest point; 1 */
+} tw_hand_plan_options;
+
+/* Fill hand plan options with the defaults above. */
+TW_API void tw_hand_plan_options_default(tw_hand_plan_options* options);
+/* Plan hand grasps on a model (its factorization gives the coupling matrix) and its stiffness map:
+ * each grasp closed, collision-checked, scored by S_G with u = C f and by Ferrari-Canny epsilon. */
+TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand, const tw_hand_plan_options* options,
+                              tw_progress_fn progress, void* user, tw_hand_grasp_set* out);
+/* Free a hand grasp set (NULL is allowed). */
+TW_API void tw_hand_grasp_set_release(tw_hand_grasp_set set);
+/* Number of grasps in the set. */
+TW_API tw_status tw_hand_grasp_set_size(tw_hand_grasp_set set, int32_t* count);
+/* The grasps as JSON (pose, joints by URDF name, contacts with forces and deformations, scores,
+ * epsilon) and the provenance: a view valid while the set lives. */
+TW_API tw_status tw_hand_grasp_set_json(tw_hand_grasp_set set, const char** json);
+/* Ferrari-Canny epsilon of k contacts (points and outward normals k x 3): friction mu, cone_edges
+ * edges per cone, torques about centre divided by torque_scale (m); 0 when not force-closed. */
+TW_API tw_status tw_ferrari_canny(int32_t k, const double* points, const double* normals, double friction,
+                                  int32_t cone_edges, const double centre[3], double torque_scale, double* epsilon);
+/* Contact deformation through the coupling matrix: k surface points (k x 3 vertex ids and k x 3
+ * barycentric weights), forces (k x 3, N) -> displacements u = G f (k x 3, m). */
+TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const int32_t* vertices,
+                                              const double* weights, const double* forces, double* displacements);
 
 #ifdef __cplusplus
 }

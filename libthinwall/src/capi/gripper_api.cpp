@@ -16,20 +16,6 @@ void write_pose(const gripper::Pose& p, double* out) {
   m = p.matrix();
 }
 
-gripper::Pose read_pose(const double* in, const char* function) {
-  require(in, function, "pose");
-  Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(in);
-  if (!m.allFinite()) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": pose has a NaN or infinite entry");
-  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0 ||
-      (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-12)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": pose is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)");
-  gripper::Pose p = gripper::Pose::Identity();
-  p.linear() = r;
-  p.translation() = m.topRightCorner<3, 1>();
-  return p;
-}
-
 const gripper::Gripper& get(tw_gripper g, const char* function) {
   require(g, function, "gripper");
   return *g->gripper;
@@ -72,13 +58,7 @@ TW_API tw_status tw_gripper_load(const char* urdf_path, const tw_gripper_options
     const auto o = read_options(options, tw_gripper_options_default, "tw_gripper_load");
     gripper::GripperOptions go;
     if (o.config_path) go.config_path = o.config_path;
-    if (o.package_path) {
-      std::stringstream list(o.package_path);
-      std::string item;
-      while (std::getline(list, item, ':'))
-        if (!item.empty()) go.load.package_path.push_back(item);
-    }
-    if (!o.ignore_self_collision) go.load.ignore_suffixes.clear();
+    go.load = load_options(o);
     auto handle = std::make_unique<tw_gripper_s>();
     handle->gripper = gripper::load_gripper(urdf_path, go);
     handle->collision = std::make_shared<gripper::GripperCollision>(*handle->gripper->model);
@@ -217,25 +197,8 @@ TW_API tw_status tw_gripper_pose_at(tw_gripper gripper, double width, double* li
 TW_API tw_status tw_gripper_link_surface(tw_gripper gripper, int32_t i, int32_t* vertex_count, int32_t* face_count,
                                          double* vertices, int32_t* faces) {
   return guard([&] {
-    const auto& g = get(gripper, "tw_gripper_link_surface");
-    require(vertex_count, "tw_gripper_link_surface", "vertex_count");
-    require(face_count, "tw_gripper_link_surface", "face_count");
-    if (i < 0 || i >= static_cast<int32_t>(g.model->links.size()))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_gripper_link_surface: link " + std::to_string(i) + " out of range");
-    const auto& link = g.model->links[i];
-    int32_t nv = 0, nf = 0;
-    for (const auto& e : link.geometry) {
-      if (vertices && faces) {
-        for (Eigen::Index k = 0; k < e.vertices->rows(); ++k)
-          copy3(e.origin * Eigen::Vector3d(e.vertices->row(k).transpose()), vertices + 3 * (nv + k));
-        for (Eigen::Index k = 0; k < e.faces->rows(); ++k)
-          for (int c = 0; c < 3; ++c) faces[3 * (nf + k) + c] = (*e.faces)(k, c) + nv;
-      }
-      nv += static_cast<int32_t>(e.vertices->rows());
-      nf += static_cast<int32_t>(e.faces->rows());
-    }
-    *vertex_count = nv;
-    *face_count = nf;
+    write_link_surface(*get(gripper, "tw_gripper_link_surface").model, i, "tw_gripper_link_surface", vertex_count,
+                       face_count, vertices, faces);
   });
 }
 

@@ -175,7 +175,7 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,
                 const std::vector<Pose>& link_poses, const std::vector<bool>* links, int* link,
-                Eigen::Vector3d* on_gripper, Eigen::Vector3d* on_object) {
+                Eigen::Vector3d* on_gripper, Eigen::Vector3d* on_object, int* object_face) {
   const CollisionHit hit = collides(gripper, object, root, link_poses, links);
   if (hit.collides) {
     if (link) *link = hit.link;
@@ -192,9 +192,13 @@ double distance(const GripperCollision& gripper, const ObjectCollision& object, 
     if (result.min_distance < best) {
       best = std::max(0.0, result.min_distance);
       if (link) *link = e.link;
-      // FCL gives nearest points in world coordinates for these overloads.
-      if (on_gripper) *on_gripper = result.nearest_points[0];
-      if (on_object) *on_object = result.nearest_points[1];
+      // FCL gives nearest points in world coordinates for these overloads. A primitive against
+      // the object's BVH is computed as (BVH, primitive): the object's face then comes in b1 and
+      // the nearest points swap; a mesh element keeps (element, object).
+      const bool swapped = result.b2 == fcl::DistanceResultd::NONE;
+      if (on_gripper) *on_gripper = result.nearest_points[swapped ? 1 : 0];
+      if (on_object) *on_object = result.nearest_points[swapped ? 0 : 1];
+      if (object_face) *object_face = static_cast<int>(swapped ? result.b1 : result.b2);
     }
   }
   return best;

@@ -70,9 +70,10 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
                     const Eigen::Vector3d& up);
 
 // Smallest distance between the gripper and the object (0 when they collide), with the link and
-// the nearest points (object frame) when asked.
+// the nearest points (object frame) and the object face holding the nearest point when asked.
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,
                 const std::vector<Pose>& link_poses, const std::vector<bool>* links = nullptr, int* link = nullptr,
-                Eigen::Vector3d* on_gripper = nullptr, Eigen::Vector3d* on_object = nullptr);
+                Eigen::Vector3d* on_gripper = nullptr, Eigen::Vector3d* on_object = nullptr,
+                int* object_face = nullptr);
 
 }  // namespace tw::gripper

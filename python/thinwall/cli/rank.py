@@ -21,9 +21,24 @@ def rank_point(args, smap, keywords):
 
 
 def rank_gripper(args, smap, keywords):
-    """A URDF gripper (--gripper) with a contact plugin (--contact): ranked root poses."""
+    """A URDF gripper (--gripper) with a contact plugin (--contact): ranked root poses; a URDF
+    that is no parallel jaw but a hand (three or more fingers) plans as a hand."""
+    from ..errors import ParseError
     from ..gripper import Gripper, plan
-    gripper = Gripper.from_urdf(args.gripper, config=args.gripper_config)
+    try:
+        gripper = Gripper.from_urdf(args.gripper, config=args.gripper_config)
+    except ParseError as jaw_error:
+        from ..hand import Hand, plan_hand
+        try:
+            hand = Hand.from_urdf(args.gripper, config=args.gripper_config)
+        except ParseError as hand_error:
+            raise ParseError(f"{jaw_error}; as a hand: {hand_error}") from None
+        args.loaded_gripper = hand
+        return plan_hand(smap, hand, top=args.top, seed=args.seed, ground=not args.no_ground,
+                         nms_distance=parse_quantity(args.nms_distance, "length"),
+                         nms_angle_deg=args.nms_angle, friction=args.friction,
+                         epsilon_weight=args.epsilon_weight, palm_contact=args.palm_contact,
+                         **keywords)
     args.loaded_gripper = gripper
     return plan(smap, gripper, contact=args.contact, top=args.top, approaches=args.approaches,
                 seed=args.seed, ground=not args.no_ground, nms_distance=parse_quantity(args.nms_distance, "length"),
@@ -70,6 +85,10 @@ def register(subparsers) -> None:
     parser.add_argument("--no-ground", action="store_true",
                         help="let the gripper reach below the object's lowest point (default: the "
                              "object stands on a plane there)")
+    parser.add_argument("--epsilon-weight", type=float, default=0.0,
+                        help="hands: rank by S_G * epsilon^w (default 0: S_G alone)")
+    parser.add_argument("--palm-contact", action="store_true",
+                        help="hands: the palm may touch too (a power grasp)")
     add_score_arguments(parser)
     parser.add_argument("--json", metavar="OUT.json", help="write the grasps and provenance")
     parser.add_argument("--png", metavar="FIG.png", help="write the figure with the grasps")
@@ -82,7 +101,13 @@ def run(args) -> int:
     keywords = score_keywords(args)
     planner = "gripper" if args.gripper else args.contacts
     grasps = PLANNERS[planner](args, smap, keywords)
-    if args.gripper:
+    from ..hand import HandGrasps
+    if isinstance(grasps, HandGrasps):
+        p = grasps.provenance
+        print(f"{args.map}: {len(grasps)} grasps (hand {p['hand']['name']}, {p['poses']} poses closed, "
+              f"{p['scored']} collision-free with every finger touching, {p['coupled']} through the "
+              f"coupling matrix)")
+    elif args.gripper:
         p = grasps.provenance
         print(f"{args.map}: {len(grasps)} grasps (gripper {p['gripper']['name']}, contact "
               f"{p['contact_model']['name']}, {p['poses_checked']} poses checked, "
@@ -100,7 +125,11 @@ def run(args) -> int:
     if args.png:
         from ..plot import score_figure
         from ..scores import score_maps
-        if args.gripper:
+        if isinstance(grasps, HandGrasps):
+            from ..gripper_plot import hand_figure
+            hand_figure(smap, score_maps(smap, **keywords), grasps, args.loaded_gripper,
+                        path=args.png, title=args.map, up=keywords.get("up", (0, 0, 1)))
+        elif args.gripper:
             from ..gripper_plot import gripper_figure
             gripper_figure(smap, score_maps(smap, **keywords), grasps, args.loaded_gripper,
                            path=args.png, title=args.map, up=keywords.get("up", (0, 0, 1)))

@@ -1,0 +1,79 @@
+"""Hand planner benchmark: closed-and-scored hand poses per second on one core, the Barrett hand
+on the YCB bleach bottle (remeshed at 6 mm, HDPE 1 mm wall; without ../shared/assets the built-in
+bottle), with the parallel-jaw planner (Franka hand) on the same map timed in the same run as the
+reference (these figures are noisy on a shared machine: the ratio is what counts).
+
+A hand pose counts once it has been moved in to its first touch, backed off, closed finger by
+finger (conservative advancement on FCL distances), collision- and ground-checked and, when every
+finger touches, scored (S_n, S_c, S_h, S_d from the contacts' own compliance blocks, epsilon with
+qhull); the shortlist's full-coupling solves are inside the timed plan too. Target >= 500 poses/s.
+
+    python bench/hands.py [--approaches 48] [--rolls 6] [--threads 1]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import thinwall
+
+ROOT = Path(__file__).resolve().parents[1]
+ASSETS = ROOT.parent / "shared" / "assets"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--object", default=str(ASSETS / "objects/ycb_021_bleach_cleanser/nontextured.stl"))
+    parser.add_argument("--hand", default=str(ASSETS / "grippers/barrett_hand/bhand_model.urdf"))
+    parser.add_argument("--config", default=str(ROOT / "grippers/barrett_hand/bhand_model.gripper.json"))
+    parser.add_argument("--reference", default=str(ASSETS / "grippers/franka_panda_hand/panda_hand.urdf"))
+    parser.add_argument("--approaches", type=int, default=48)
+    parser.add_argument("--rolls", type=int, default=6)
+    parser.add_argument("--threads", type=int, default=1)
+    args = parser.parse_args()
+    if not Path(args.hand).is_file():
+        print(f"{args.hand} is absent: the Barrett hand comes with ../shared/assets")
+        return 0
+
+    if Path(args.object).is_file():
+        mesh = thinwall.Mesh.load(args.object, target_edge=0.006)
+    else:
+        from thinwall import shapes
+        mesh, _ = shapes.bottle(resolution=64)
+        args.object = "thinwall.shapes.bottle(resolution=64)"
+    model = thinwall.Model(mesh, material="hdpe", thickness=1.0e-3)
+    smap = model.stiffness_map(force=10.0)
+    hand = thinwall.Hand.from_urdf(args.hand, config=args.config)
+
+    start = time.perf_counter()
+    grasps = thinwall.plan(smap, hand, top=10, approaches=args.approaches, rolls=args.rolls,
+                           threads=args.threads)
+    wall = time.perf_counter() - start
+    p = grasps.provenance
+    hand_rate = p["poses"] / wall
+    print(f"object    {args.object}: {mesh.face_count} faces, {mesh.vertex_count} vertices")
+    print(f"hand      {args.hand} ({hand.name}, {len(hand.fingers)} fingers), {args.threads} thread(s)")
+    print(f"poses     {p['poses']} closed ({p['rejected_start']} not free before closing, "
+          f"{p['rejected_contacts']} without every finger touching, {p['rejected_ground']} below ground, "
+          f"{p['rejected_collision']} colliding), {p['scored']} scored, {p['coupled']} through the coupling")
+    print(f"hand plan {wall:.3f} s: {hand_rate:,.0f} closed-and-scored hand poses per second (target >= 500)")
+    if grasps:
+        best = grasps[0]
+        print(f"best      S_G {best.S_G:.3f}, epsilon {best.epsilon:.4f}, {len(best.contacts)} contacts, "
+              f"max |u| {best.deformation * 1e3:.3f} mm")
+
+    if Path(args.reference).is_file():
+        jaw = thinwall.Gripper.from_urdf(args.reference)
+        start = time.perf_counter()
+        reference = thinwall.plan(smap, jaw, top=10, threads=args.threads)
+        jaw_wall = time.perf_counter() - start
+        jaw_rate = reference.provenance["poses_checked"] / jaw_wall
+        print(f"reference parallel-jaw planner ({jaw.name}) on the same map: "
+              f"{reference.provenance['poses_checked']} poses in {jaw_wall:.3f} s = {jaw_rate:,.0f} poses per second")
+        print(f"ratio     hand / parallel-jaw poses per second = {hand_rate / jaw_rate:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

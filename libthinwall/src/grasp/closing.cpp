@@ -1,0 +1,95 @@
+// Auto-grasp by conservative advancement: a finger's drive advances by the distance to the object
+// divided by the finger's reach (the fastest any of its points can move per unit drive), so no
+// step passes through the surface; it stops within the tolerance or at the drive's limit.
+#include "grasp/closing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tw::grasp {
+
+SurfacePoint surface_point(const Mesh& mesh, int face, const Eigen::Vector3d& point) {
+  SurfacePoint out;
+  out.point = point;
+  Eigen::Vector3d corner[3];
+  for (int k = 0; k < 3; ++k) {
+    out.vertices[k] = mesh.faces(face, k);
+    corner[k] = mesh.vertices.row(out.vertices[k]).transpose();
+  }
+  // Barycentric weights of the point projected into the face, clamped into it.
+  const Eigen::Vector3d e1 = corner[1] - corner[0], e2 = corner[2] - corner[0], d = point - corner[0];
+  const double a = e1.dot(e1), b = e1.dot(e2), c = e2.dot(e2), det = a * c - b * b;
+  Eigen::Vector3d w(1, 0, 0);
+  if (det > 0) {
+    const double v = (c * e1.dot(d) - b * e2.dot(d)) / det, u = (a * e2.dot(d) - b * e1.dot(d)) / det;
+    w = Eigen::Vector3d(1 - v - u, v, u).cwiseMax(0.0);
+    w /= w.sum();
+  }
+  out.weights = w;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) n += w[k] * mesh.normals.row(out.vertices[k]).transpose();
+  out.normal = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(e1.cross(e2).normalized());
+  return out;
+}
+
+Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
+                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options) {
+  const auto& model = *hand.model;
+  const size_t fingers = hand.fingers.size();
+  Closure out;
+  out.drives.assign(fingers, 0.0);
+  out.touching.assign(fingers, 0);
+  out.values = hand.joint_values(spread, out.drives);
+  out.links = model.link_poses(out.values);
+  if (gripper::collides(collision, object, root, out.links).collides) {
+    out.free_at_start = false;
+    return out;
+  }
+  std::vector<bool> mask(model.links.size());
+  std::vector<double> drives(fingers, 0.0);
+  for (size_t f = 0; f < fingers; ++f) {
+    const auto& finger = hand.fingers[f];
+    std::fill(mask.begin(), mask.end(), false);
+    for (int l : finger.links) mask[l] = true;
+    double t = 0, safe = 0;  // safe: the last drive known to be clear of the object
+    HandContact contact;
+    contact.finger = static_cast<int>(f);
+    for (int step = 0; step < options.max_steps; ++step) {
+      drives[f] = t;
+      const auto poses = model.link_poses(hand.joint_values(spread, drives));
+      int link = -1, face = -1;
+      Eigen::Vector3d on_link, on_object;
+      const double gap = gripper::distance(collision, object, root, poses, &mask, &link, &on_link, &on_object, &face);
+      if (gap <= 0) {  // overshot (only through the minimum step): halve back towards the safe drive
+        t = 0.5 * (safe + t);
+        continue;
+      }
+      safe = t;
+      if (gap < options.tolerance && face >= 0) {
+        contact.link = link;
+        contact.gap = gap;
+        contact.surface = surface_point(object.mesh(), face, on_object);
+        // The link point's motion while closing, from a small further turn of the drive.
+        const Eigen::Vector3d local = (root * poses[link]).inverse() * on_link;
+        drives[f] = std::min(t + 1e-3, finger.drive_max + 1e-3);
+        const auto ahead = model.link_poses(hand.joint_values(spread, drives));
+        const Eigen::Vector3d motion = root * ahead[link] * local - on_link;
+        contact.push = motion.norm() > 0 ? Eigen::Vector3d(motion.normalized()) : Eigen::Vector3d(-contact.surface.normal);
+        drives[f] = t;
+        out.touching[f] = 1;
+        break;
+      }
+      if (t >= finger.drive_max) break;
+      const double advance = (gap - 0.5 * options.tolerance) / std::max(finger.reach, 1e-9);
+      t = std::min(finger.drive_max, t + std::max(advance, 1e-4));
+    }
+    drives[f] = safe;
+    if (out.touching[f]) out.contacts.push_back(contact);
+  }
+  out.drives = drives;
+  out.values = hand.joint_values(spread, drives);
+  out.links = model.link_poses(out.values);
+  return out;
+}
+
+}  // namespace tw::grasp

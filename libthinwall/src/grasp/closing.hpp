@@ -1,0 +1,58 @@
+// GraspIt-style closing of a hand (issue 12): from a pre-grasp pose each finger turns its drive by
+// conservative advancement on FCL distances until one of its links touches the object or the
+// drive reaches its limits; each finger stops on its own.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gripper/collision.hpp"
+#include "gripper/hand.hpp"
+#include "mesh/mesh.hpp"
+
+namespace tw::grasp {
+
+using gripper::Pose;
+
+// A point on the object's surface: its face, the barycentric weights of the face's vertices and
+// the outward normal interpolated from the vertex normals.
+struct SurfacePoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  std::array<int32_t, 3> vertices{};
+  Eigen::Vector3d weights = Eigen::Vector3d(1, 0, 0);
+};
+
+// Where the nearest point found by a distance query lies on the mesh (face and barycentric weights).
+SurfacePoint surface_point(const Mesh& mesh, int face, const Eigen::Vector3d& point);
+
+// One contact of a closed hand.
+struct HandContact {
+  int finger = -1;  // index into Hand::fingers, -1 for the palm
+  int link = -1;
+  SurfacePoint surface;
+  Eigen::Vector3d push = Eigen::Vector3d::Zero();  // unit direction the link's point moves while closing
+  double gap = 0;                                   // distance between the link and the object (m)
+};
+
+// How closing proceeds.
+struct ClosingOptions {
+  double tolerance = 5e-4;  // a link closer than this touches (m)
+  int max_steps = 200;      // advancement steps per finger
+};
+
+// A closed hand: drives, joint values, link poses (root frame) and the contacts found.
+struct Closure {
+  bool free_at_start = true;          // false: some link touched or lay inside the object before closing
+  std::vector<double> drives;         // closing drive of each finger
+  std::vector<double> values;         // every joint, mimics included
+  std::vector<Pose> links;
+  std::vector<HandContact> contacts;  // at most one per finger, finger order
+  std::vector<char> touching;         // per finger
+};
+
+// Closes every finger of the hand (root at root in the object frame, spread drive spread).
+Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
+                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options);
+
+}  // namespace tw::grasp

@@ -1,0 +1,84 @@
+// Epsilon through qhull's reentrant library: hull facets are oriented outwards with unit normals,
+// so a facet's distance from the origin is minus its offset.
+#include "grasp/ferrari_canny.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Dense>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include "error.hpp"
+
+namespace tw::grasp {
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eigen::Vector3d>& points,
+                                                          const std::vector<Eigen::Vector3d>& normals,
+                                                          const WrenchSpace& space) {
+  const int per = space.friction > 0 ? space.edges : 1;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> w(6, static_cast<Eigen::Index>(points.size()) * per);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d inward = -normals[i].normalized(), arm = points[i] - space.centre;
+    // The cone's first edge direction moves with the object: from the arm, else from the next
+    // contact's normal, each made orthogonal to the inward normal.
+    const Eigen::Vector3d next = normals[(i + 1) % normals.size()].normalized();
+    Eigen::Vector3d t1 = inward.unitOrthogonal();
+    for (const Eigen::Vector3d& guide : {Eigen::Vector3d(arm / std::max(arm.norm(), 1e-300)), next}) {
+      const Eigen::Vector3d part = guide - guide.dot(inward) * inward;
+      if (part.norm() > 1e-9) {
+        t1 = part.normalized();
+        break;
+      }
+    }
+    const Eigen::Vector3d t2 = inward.cross(t1);
+    for (int e = 0; e < per; ++e) {
+      const double a = 2 * M_PI * e / per;
+      const Eigen::Vector3d f = inward + space.friction * (std::cos(a) * t1 + std::sin(a) * t2);
+      const Eigen::Index c = static_cast<Eigen::Index>(i) * per + e;
+      w.col(c).head<3>() = f;
+      w.col(c).tail<3>() = arm.cross(f) / space.torque_scale;
+    }
+  }
+  return w;
+}
+
+double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                     const WrenchSpace& space) {
+  if (!(space.torque_scale > 0) || space.edges < 3 || !(space.friction >= 0))
+    throw Error(TW_ERR_INVALID_ARGUMENT, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
+  Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(points, normals, space);
+  if (w.cols() < 7) return 0.0;
+  // Fewer than six independent directions: some wrench cannot be resisted.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(w);
+  if (svd.rank() < 6 || svd.singularValues()(5) < 1e-9 * svd.singularValues()(0)) return 0.0;
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  char* messages = nullptr;
+  size_t message_size = 0;
+  FILE* errors = open_memstream(&messages, &message_size);
+  qh_zero(qh, errors);
+  char flags[] = "qhull Qt";
+  const int code = qh_new_qhull(qh, 6, static_cast<int>(w.cols()), w.data(), False, flags, nullptr, errors);
+  double epsilon = INFINITY;
+  if (code == 0) {
+    facetT* facet;
+    FORALLfacets {
+      epsilon = std::min(epsilon, -facet->offset);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int long_blocks, long_bytes;
+  qh_memfreeshort(qh, &long_blocks, &long_bytes);
+  if (errors) std::fclose(errors);
+  const std::string message = messages ? messages : "";
+  std::free(messages);
+  if (code == qh_ERRsingular) return 0.0;  // the wrenches lie in a hyperplane: no ball around the origin
+  if (code != 0) throw Error(TW_ERR_INTERNAL, "ferrari_canny: qhull failed: " + message.substr(0, 300));
+  return epsilon > 0 ? epsilon : 0.0;
+}
+
+}  // namespace tw::grasp

@@ -1,0 +1,58 @@
+// The contacts' vertices go through fem::coupling once (one batch of solves on the factor); the
+// interpolation weights then combine the vertex blocks.
+#include "grasp/multi_contact.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace tw::grasp {
+
+Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points) {
+  std::vector<int32_t> ids;
+  std::map<int32_t, int> slot;
+  for (const auto& p : points)
+    for (int a = 0; a < 3; ++a)
+      if (p.weights[a] > 0 && slot.emplace(p.vertices[a], static_cast<int>(ids.size())).second) ids.push_back(p.vertices[a]);
+  const int n = static_cast<int>(ids.size());
+  std::vector<double> directions(3 * n, 0.0), normal(static_cast<size_t>(n) * n);
+  for (int i = 0; i < n; ++i) directions[3 * i] = 1.0;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g(3 * n, 3 * n);
+  fem::coupling(model, ids, directions, normal.data(), g.data());
+  const int k = static_cast<int>(points.size());
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(3 * k, 3 * k);
+  for (int p = 0; p < k; ++p)
+    for (int q = 0; q < k; ++q)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const double w = points[p].weights[a] * points[q].weights[b];
+          if (w == 0) continue;
+          const int i = slot.at(points[p].vertices[a]), j = slot.at(points[q].vertices[b]);
+          out.block<3, 3>(3 * p, 3 * q) += w * g.block<3, 3>(3 * i, 3 * j);
+        }
+  return out;
+}
+
+ContactDeformation deform(const fem::Model& model, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces) {
+  ContactDeformation out;
+  const int k = static_cast<int>(points.size());
+  out.compliance = contact_compliance(model, points);
+  out.coupling.resize(k, k);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      out.coupling(i, j) = points[i].normal.dot(out.compliance.block<3, 3>(3 * i, 3 * j) * points[j].normal);
+  out.forces = forces;
+  out.displacements = out.compliance * forces;
+  for (int i = 0; i < k; ++i) {
+    out.magnitudes.push_back(out.displacements.segment<3>(3 * i).norm());
+    out.largest = std::max(out.largest, out.magnitudes.back());
+  }
+  return out;
+}
+
+Eigen::VectorXd equal_normal_forces(const std::vector<SurfacePoint>& points, double force) {
+  Eigen::VectorXd f(3 * points.size());
+  for (size_t i = 0; i < points.size(); ++i) f.segment<3>(3 * i) = -force * points[i].normal;
+  return f;
+}
+
+}  // namespace tw::grasp

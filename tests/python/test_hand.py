@@ -1,0 +1,166 @@
+"""Hands (issue 12): the Barrett hand of ../shared/assets planned on a single-surface cup from
+thinwall.shapes and on the YCB bleach bottle (three finger contacts, touching links within 1 mm,
+no other link inside, joints inside their limits, same seed -> same ranking), the CLI, and the
+Ferrari-Canny epsilon against a hull computed here with scipy.spatial.ConvexHull."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+import thinwall
+from thinwall import shapes
+from thinwall.cli import main
+from thinwall.hand import Hand, contact_deformation, deformation_under, ferrari_canny, least_forces
+
+ROOT = Path(__file__).resolve().parents[2]
+ASSETS = ROOT.parent / "shared" / "assets"
+BARRETT = ASSETS / "grippers" / "barrett_hand" / "bhand_model.urdf"
+CONFIG = ROOT / "grippers" / "barrett_hand" / "bhand_model.gripper.json"
+needs_assets = pytest.mark.skipif(not (ASSETS / "MANIFEST.md").is_file(),
+                                  reason=f"{ASSETS} is absent (third-party assets are not shipped)")
+
+
+def wrenches(points, normals, mu, edges, centre, scale):
+    """The primitive wrenches as docs/scores.md defines them, written independently here."""
+    out = []
+    for p, n in zip(np.asarray(points, float), np.asarray(normals, float)):
+        inward = -n / np.linalg.norm(n)
+        arm = p - centre
+        t1 = arm - arm.dot(inward) * inward
+        t1 /= np.linalg.norm(t1)
+        t2 = np.cross(inward, t1)
+        for e in range(edges):
+            a = 2 * np.pi * e / edges
+            f = inward + mu * (np.cos(a) * t1 + np.sin(a) * t2)
+            out.append(np.concatenate([f, np.cross(arm, f) / scale]))
+    return np.array(out)
+
+
+def test_epsilon_matches_an_independent_scipy_hull_to_1e9():
+    rng = np.random.default_rng(4)
+    angles = 2 * np.pi * np.arange(4) / 4 + rng.uniform(-0.3, 0.3, 4)
+    points = np.column_stack([0.03 * np.cos(angles), 0.03 * np.sin(angles), rng.uniform(-0.02, 0.02, 4)])
+    normals = np.column_stack([np.cos(angles), np.sin(angles), rng.uniform(-0.3, 0.3, 4)])
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    centre, scale = np.array([0.001, -0.002, 0.003]), 0.05
+    hull = ConvexHull(wrenches(points, normals, 0.6, 6, centre, scale), qhull_options="Qt")
+    expected = float(np.min(-hull.equations[:, -1]))
+    assert expected > 0
+    got = ferrari_canny(points, normals, friction=0.6, cone_edges=6, centre=centre, torque_scale=scale)
+    assert abs(got - expected) < 1e-9, (got, expected)
+
+
+def test_epsilon_zero_without_friction_and_growing_with_it():
+    a = 2 * np.pi * np.arange(3) / 3
+    points = np.column_stack([0.03 * np.cos(a), 0.03 * np.sin(a), np.zeros(3)])
+    normals = np.column_stack([np.cos(a), np.sin(a), np.zeros(3)])
+    assert ferrari_canny(points, normals, friction=0.0, torque_scale=0.05) == 0.0
+    values = [ferrari_canny(points, normals, friction=mu, torque_scale=0.05) for mu in (0.2, 0.5, 1.0)]
+    assert 0 < values[0] < values[1] < values[2]
+    with pytest.raises(thinwall.InvalidArgumentError, match="torque_scale"):
+        ferrari_canny(points, normals, torque_scale=0.0)
+
+
+@pytest.fixture(scope="module")
+def barrett():
+    if not BARRETT.is_file():
+        pytest.skip(f"{BARRETT} is absent")
+    return Hand.from_urdf(BARRETT, config=CONFIG)
+
+
+@pytest.fixture(scope="module")
+def cup_map():
+    mesh, thickness = shapes.cup(resolution=48)
+    return thinwall.Model(mesh, material="pp", thickness=thickness).stiffness_map(force=10.0)
+
+
+@needs_assets
+def test_barrett_is_refused_as_parallel_jaw_and_loads_as_a_hand(barrett):
+    with pytest.raises(thinwall.ParseError, match="closing joint"):
+        thinwall.Gripper.from_urdf(BARRETT)
+    assert [len(f["closing_joints"]) for f in barrett.fingers] == [2, 2, 2]
+    assert barrett.fingers[0]["closing_joints"]["finger_1_dist_joint"] == pytest.approx(-0.3333)
+    assert sorted(barrett.description["spread_joints"]) == ["finger_1_prox_joint", "finger_2_prox_joint"]
+    assert "finger_3" in barrett.describe()
+
+
+def check_grasps(grasps, hand, mesh, count):
+    assert len(grasps) >= count, f"only {len(grasps)} hand grasps"
+    limits = {j["name"]: (j["lower"], j["upper"]) for j in hand.description["joints"]}
+    for g in grasps[:count]:
+        fingers = [c for c in g.contacts if c["finger"] != "palm"]
+        assert len(fingers) == 3 and len({c["finger"] for c in fingers}) == 3
+        assert set(g.joints) == set(hand.joints)
+        for name, value in g.joints.items():
+            lo, hi = limits[name]
+            assert lo - 1e-12 <= value <= hi + 1e-12, f"{name} = {value} outside [{lo}, {hi}]"
+        touching = {c["link"] for c in g.contacts}
+        for link in touching:
+            assert hand.distance(mesh, g.pose, g.joints, link=link) < 1e-3, f"{link} does not touch"
+        for link in set(hand.links) - touching:
+            v, f = hand.link_surface(link)
+            if len(f):
+                assert hand.distance(mesh, g.pose, g.joints, link=link) > 0, f"{link} inside or touching"
+        assert g.deformation == pytest.approx(max(g.deflections))
+        assert 0 <= g.S_G <= 1 and g.epsilon >= 0
+        assert g.coupling.shape == (len(g.contacts), len(g.contacts))
+        assert np.allclose(g.coupling, g.coupling.T, rtol=1e-8, atol=0)
+
+
+@needs_assets
+def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barrett, cup_map):
+    a = thinwall.plan(cup_map, barrett, top=5, seed=2, approaches=24, rolls=4)
+    check_grasps(a, barrett, cup_map.mesh, 3)
+    b = thinwall.plan(cup_map, barrett, top=5, seed=2, approaches=24, rolls=4, threads=1)
+    assert [g.S_G for g in a] == [g.S_G for g in b]
+    assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
+    assert a.provenance["planner"] == "hand" and a.provenance["coupled"] > 0
+
+
+@needs_assets
+def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
+    mesh = thinwall.Mesh.load(ASSETS / "objects/ycb_021_bleach_cleanser/nontextured.stl", target_edge=0.006)
+    smap = thinwall.Model(mesh, material="hdpe", thickness=1.0e-3).stiffness_map(force=10.0)
+    path = tmp_path / "bleach.twmap"
+    smap.save(path)
+    out, png = tmp_path / "grasps.json", tmp_path / "hand.png"
+    assert main(["rank", str(path), "--gripper", str(BARRETT), "--gripper-config", str(CONFIG), "--top", "5",
+                 "--json", str(out), "--png", str(png)]) == 0
+    data = json.loads(out.read_text())
+    assert png.stat().st_size > 10000
+    grasps = [thinwall.hand._grasp(r) for r in data["grasps"]]
+    check_grasps(grasps, barrett, smap.mesh, 3)
+
+
+def test_contact_deformation_is_linear_in_the_forces(cup_map):
+    model = thinwall.hand.model_of(cup_map)
+    vertices = np.array([[10, 10, 10], [200, 201, 202]])
+    weights = np.array([[1.0, 0, 0], [0.2, 0.3, 0.5]])
+    forces = np.array([[1.0, 0, 0], [0, 2.0, -1.0]])
+    u = contact_deformation(model, vertices, weights, forces)
+    assert np.allclose(contact_deformation(model, vertices, weights, 2 * forces), 2 * u, rtol=1e-12, atol=0)
+    grasp = thinwall.hand._grasp({"pose": np.eye(4).tolist(), "joints": {}, "coupling": [], "deformation": 0,
+                                  "S_d": 0, "S_n": 0, "S_c": 0, "S_h": 0, "S_G": 0, "epsilon": 0, "spread": 0,
+                                  "contacts": [{"vertices": v.tolist(), "weights": w.tolist()}
+                                               for v, w in zip(vertices, weights)]})
+    assert np.array_equal(deformation_under(model, grasp, forces), u)
+    with pytest.raises(thinwall.InvalidArgumentError, match="vertex id"):
+        contact_deformation(model, [[10**7, 0, 0]], [[1, 0, 0]], [[1, 0, 0]])
+
+
+def test_least_forces_hold_the_weight_with_the_analytic_total_m_g_over_mu_to_1e9():
+    a = 2 * np.pi * np.arange(3) / 3
+    normals = np.column_stack([np.cos(a), np.sin(a), np.zeros(3)])
+    points = 0.03 * normals + [0, 0, 0.01]  # 1 cm above the centre of mass
+    mass, mu = 0.2, 0.5
+    f = least_forces(points, normals, centre=(0, 0, 0), mass=mass, friction=mu)
+    assert np.allclose(f.sum(axis=0), [0, 0, mass * 9.80665], atol=1e-9)
+    assert np.allclose(np.cross(points, f).sum(axis=0), 0, atol=1e-9)
+    normal_parts = -(f * normals).sum(axis=1)
+    tangential = np.linalg.norm(f + normal_parts[:, None] * normals, axis=1)
+    assert np.all(tangential <= mu * normal_parts + 1e-9)
+    assert normal_parts.sum() == pytest.approx(mass * 9.80665 / mu, rel=1e-9)
+    with pytest.raises(ValueError, match="friction cones"):
+        least_forces(points, normals, centre=(0, 0, 0), mass=mass, friction=0.0)
