@@ -13,13 +13,14 @@ qhull); the shortlist's full-coupling solves are inside the timed plan too. Targ
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
 import thinwall
 
 ROOT = Path(__file__).resolve().parents[1]
-ASSETS = ROOT.parent / "shared" / "assets"
+ASSETS = Path(os.environ.get("THINWALL_ASSETS", ROOT.parent / "shared" / "assets"))  # env: a worktree elsewhere
 
 
 def main() -> int:

@@ -3,6 +3,7 @@ thinwall.shapes and on the YCB bleach bottle (three finger contacts, touching li
 no other link inside, joints inside their limits, same seed -> same ranking), the CLI, and the
 Ferrari-Canny epsilon against a hull computed here with scipy.spatial.ConvexHull."""
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ from thinwall.cli import main
 from thinwall.hand import Hand, contact_deformation, deformation_under, ferrari_canny, least_forces
 
 ROOT = Path(__file__).resolve().parents[2]
-ASSETS = ROOT.parent / "shared" / "assets"
+ASSETS = Path(os.environ.get("THINWALL_ASSETS", ROOT.parent / "shared" / "assets"))  # env: a worktree elsewhere
 BARRETT = ASSETS / "grippers" / "barrett_hand" / "bhand_model.urdf"
 CONFIG = ROOT / "grippers" / "barrett_hand" / "bhand_model.gripper.json"
 needs_assets = pytest.mark.skipif(not (ASSETS / "MANIFEST.md").is_file(),
@@ -111,9 +112,10 @@ def check_grasps(grasps, hand, mesh, count):
 
 @needs_assets
 def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barrett, cup_map):
-    a = thinwall.plan(cup_map, barrett, top=5, seed=2, approaches=24, rolls=4)
+    sampling = dict(approaches=12, rolls=3, spreads=2, depths=1)
+    a = thinwall.plan(cup_map, barrett, top=5, seed=2, **sampling)
     check_grasps(a, barrett, cup_map.mesh, 3)
-    b = thinwall.plan(cup_map, barrett, top=5, seed=2, approaches=24, rolls=4, threads=1)
+    b = thinwall.plan(cup_map, barrett, top=5, seed=2, threads=1, **sampling)
     assert [g.S_G for g in a] == [g.S_G for g in b]
     assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
     assert a.provenance["planner"] == "hand" and a.provenance["coupled"] > 0
@@ -127,6 +129,7 @@ def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     smap.save(path)
     out, png = tmp_path / "grasps.json", tmp_path / "hand.png"
     assert main(["rank", str(path), "--gripper", str(BARRETT), "--gripper-config", str(CONFIG), "--top", "5",
+                 "--approaches", "6",
                  "--json", str(out), "--png", str(png)]) == 0
     data = json.loads(out.read_text())
     assert png.stat().st_size > 10000

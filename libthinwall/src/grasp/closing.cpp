@@ -1,6 +1,7 @@
-// Auto-grasp by conservative advancement: a finger's drive advances by the distance to the object
-// divided by the finger's reach (the fastest any of its points can move per unit drive), so no
-// step passes through the surface; it stops within the tolerance or at the drive's limit.
+// Auto-grasp by conservative advancement: a finger's drive advances by the least, over its
+// collision elements, of the element's distance to the object divided by the element's speed
+// bound (the fastest any of its points can move per unit drive), so no step passes through the
+// surface; it stops within the tolerance or at the drive's limit.
 #include "grasp/closing.hpp"
 
 #include <algorithm>
@@ -32,6 +33,47 @@ SurfacePoint surface_point(const Mesh& mesh, int face, const Eigen::Vector3d& po
   return out;
 }
 
+namespace {
+
+// A collision element of a finger with a bound of how fast any of its points moves per unit
+// drive: for each closing joint upstream, |rate| times the lever (the rigid joint-to-joint chain
+// down to the element's link, plus the element's farthest vertex from that link's origin).
+struct Moving {
+  const gripper::CollisionElement* element;
+  double speed;
+};
+
+std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Finger& finger,
+                                    const gripper::GripperCollision& collision, const std::vector<Pose>& poses) {
+  const auto& model = *hand.model;
+  auto origin_of = [&](int link) { return poses[link].translation(); };  // the link's joint origin
+  std::vector<Moving> out;
+  for (const auto& e : collision.elements) {
+    const auto at = std::find(finger.links.begin(), finger.links.end(), e.link);
+    if (at == finger.links.end()) continue;
+    double extent = 0;
+    for (Eigen::Index i = 0; i < e.points->rows(); ++i)
+      extent = std::max(extent, (e.origin * Eigen::Vector3d(e.points->row(i).transpose())).norm());
+    double speed = 0;
+    for (const auto& d : finger.closing) {
+      const gripper::Joint& j = model.joints[d.joint];
+      const auto from = std::find(finger.links.begin(), finger.links.end(), j.child);
+      if (from > at) continue;  // downstream of the element: does not move it
+      if (j.type == gripper::JointType::Prismatic) {
+        speed += std::fabs(d.rate);
+        continue;
+      }
+      double chain = 0;
+      for (auto it = from; it != at; ++it) chain += (origin_of(*(it + 1)) - origin_of(*it)).norm();
+      speed += std::fabs(d.rate) * (chain + extent);
+    }
+    out.push_back({&e, std::max(speed, 1e-9)});
+  }
+  return out;
+}
+
+}  // namespace
+
 Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
                    const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options) {
   const auto& model = *hand.model;
@@ -45,22 +87,40 @@ Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& c
     out.free_at_start = false;
     return out;
   }
-  std::vector<bool> mask(model.links.size());
   std::vector<double> drives(fingers, 0.0);
   for (size_t f = 0; f < fingers; ++f) {
     const auto& finger = hand.fingers[f];
-    std::fill(mask.begin(), mask.end(), false);
-    for (int l : finger.links) mask[l] = true;
+    const auto moving = moving_elements(hand, finger, collision, out.links);
     double t = 0, safe = 0;  // safe: the last drive known to be clear of the object
     HandContact contact;
     contact.finger = static_cast<int>(f);
-    for (int step = 0; step < options.max_steps; ++step) {
+    for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
       drives[f] = t;
       const auto poses = model.link_poses(hand.joint_values(spread, drives));
+      // Per element: its distance bounds the drive's safe advance; elements whose bounding sphere
+      // is too far to limit the advance or to be the nearest are skipped.
+      double gap = INFINITY, advance = INFINITY;
+      bool overlap = false;
       int link = -1, face = -1;
-      Eigen::Vector3d on_link, on_object;
-      const double gap = gripper::distance(collision, object, root, poses, &mask, &link, &on_link, &on_object, &face);
-      if (gap <= 0) {  // overshot (only through the minimum step): halve back towards the safe drive
+      Eigen::Vector3d on_link = Eigen::Vector3d::Zero(), on_object = Eigen::Vector3d::Zero();
+      for (const auto& m : moving) {
+        const Pose placed = root * poses[m.element->link] * m.element->origin;
+        const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
+        if (lower > gap && lower / m.speed > advance) continue;
+        Eigen::Vector3d near_link, near_object;
+        int near_face = -1;
+        const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);
+        if (d <= 0) {
+          overlap = true;
+          break;
+        }
+        advance = std::min(advance, (d - 0.5 * options.tolerance) / m.speed);
+        if (d < gap) {
+          gap = d, link = m.element->link, face = near_face;
+          on_link = near_link, on_object = near_object;
+        }
+      }
+      if (overlap) {  // overshot (only through the minimum step): halve back towards the safe drive
         t = 0.5 * (safe + t);
         continue;
       }
@@ -71,16 +131,14 @@ Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& c
         contact.surface = surface_point(object.mesh(), face, on_object);
         // The link point's motion while closing, from a small further turn of the drive.
         const Eigen::Vector3d local = (root * poses[link]).inverse() * on_link;
-        drives[f] = std::min(t + 1e-3, finger.drive_max + 1e-3);
+        drives[f] = t + 1e-3;
         const auto ahead = model.link_poses(hand.joint_values(spread, drives));
         const Eigen::Vector3d motion = root * ahead[link] * local - on_link;
         contact.push = motion.norm() > 0 ? Eigen::Vector3d(motion.normalized()) : Eigen::Vector3d(-contact.surface.normal);
-        drives[f] = t;
         out.touching[f] = 1;
         break;
       }
       if (t >= finger.drive_max) break;
-      const double advance = (gap - 0.5 * options.tolerance) / std::max(finger.reach, 1e-9);
       t = std::min(finger.drive_max, t + std::max(advance, 1e-4));
     }
     drives[f] = safe;

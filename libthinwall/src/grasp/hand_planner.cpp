@@ -117,7 +117,12 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
     Pose root = Pose::Identity();
     root.linear() = rotation;
     root.translation() = c.centre + s * direction - rotation * c.hand.palm_centre;
-    const double gap = gripper::distance(c.collision, c.object, root, links);
+    double gap = INFINITY;  // to the nearest element, skipping those whose bounding sphere is farther
+    for (const auto& e : c.collision.elements) {
+      const Pose placed = root * links[e.link] * e.origin;
+      if (c.object.box().exteriorDistance(placed * e.centre) - e.radius > gap) continue;
+      gap = std::min(gap, gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
+    }
     if (gap < c.o.closing.tolerance) return s;
     s -= gap - 0.5 * c.o.closing.tolerance;
   }

@@ -173,6 +173,21 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
   return lowest;
 }
 
+double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                        Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face) {
+  fcl::DistanceRequestd request(true);
+  fcl::DistanceResultd result;
+  fcl::distance(element.geometry.get(), to_fcl(placed), &object.bvh(), fcl::Transform3d::Identity(), request, result);
+  // FCL gives nearest points in world coordinates for these overloads. A primitive against the
+  // object's BVH is computed as (BVH, primitive): the object's face then comes in b1 and the
+  // nearest points swap; a mesh element keeps (element, object).
+  const bool swapped = result.b2 == fcl::DistanceResultd::NONE;
+  if (on_element) *on_element = result.nearest_points[swapped ? 1 : 0];
+  if (on_object) *on_object = result.nearest_points[swapped ? 0 : 1];
+  if (object_face) *object_face = static_cast<int>(swapped ? result.b1 : result.b2);
+  return result.min_distance;
+}
+
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,
                 const std::vector<Pose>& link_poses, const std::vector<bool>* links, int* link,
                 Eigen::Vector3d* on_gripper, Eigen::Vector3d* on_object, int* object_face) {
@@ -182,23 +197,19 @@ double distance(const GripperCollision& gripper, const ObjectCollision& object, 
     return 0;
   }
   double best = INFINITY;
-  fcl::DistanceRequestd request(true);
   for (const auto& e : gripper.elements) {
     if (links && !(*links)[e.link]) continue;
     const Pose t = root * link_poses[e.link] * e.origin;
     if (object.box().exteriorDistance(t * e.centre) - e.radius > best) continue;
-    fcl::DistanceResultd result;
-    fcl::distance(e.geometry.get(), to_fcl(t), &object.bvh(), fcl::Transform3d::Identity(), request, result);
-    if (result.min_distance < best) {
-      best = std::max(0.0, result.min_distance);
+    Eigen::Vector3d near_gripper, near_object;
+    int face = -1;
+    const double d = element_distance(e, object, t, &near_gripper, &near_object, &face);
+    if (d < best) {
+      best = std::max(0.0, d);
       if (link) *link = e.link;
-      // FCL gives nearest points in world coordinates for these overloads. A primitive against
-      // the object's BVH is computed as (BVH, primitive): the object's face then comes in b1 and
-      // the nearest points swap; a mesh element keeps (element, object).
-      const bool swapped = result.b2 == fcl::DistanceResultd::NONE;
-      if (on_gripper) *on_gripper = result.nearest_points[swapped ? 1 : 0];
-      if (on_object) *on_object = result.nearest_points[swapped ? 0 : 1];
-      if (object_face) *object_face = static_cast<int>(swapped ? result.b1 : result.b2);
+      if (on_gripper) *on_gripper = near_gripper;
+      if (on_object) *on_object = near_object;
+      if (object_face) *object_face = face;
     }
   }
   return best;

@@ -69,6 +69,11 @@ CollisionHit collides(const GripperCollision& gripper, const ObjectCollision& ob
 double lowest_point(const GripperCollision& gripper, const Pose& root, const std::vector<Pose>& link_poses,
                     const Eigen::Vector3d& up);
 
+// Distance between one element placed at `placed` (object frame) and the object (<= 0 when they
+// overlap), with the nearest points and the object face holding its nearest point.
+double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                        Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
+
 // Smallest distance between the gripper and the object (0 when they collide), with the link and
 // the nearest points (object frame) and the object face holding the nearest point when asked.
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,

@@ -124,34 +124,6 @@ std::vector<Finger> find_fingers(const Model& model, std::vector<bool>& palm) {
 // Rate sign of a joint opened at value: away from the limit it sits on (+1 when inside its range).
 double away_from_limit(const Joint& j, double value) { return value >= j.upper && j.upper > j.lower ? -1.0 : 1.0; }
 
-// Bound of the speed of any point of the finger per unit drive: for each closing joint, its rate
-// times the longest lever from the joint to a later point (chain of joint-to-joint distances,
-// which are rigid, plus the farthest vertex of the last link).
-double finger_reach(const Model& model, const Finger& finger, const std::vector<Pose>& poses) {
-  double reach = 0;
-  for (const auto& d : finger.closing) {
-    const Joint& j = model.joints[d.joint];
-    if (j.type == JointType::Prismatic) {
-      reach += std::fabs(d.rate);
-      continue;
-    }
-    const auto start = std::find(finger.links.begin(), finger.links.end(), j.child);
-    double lever = 0, chain = 0;
-    Eigen::Vector3d origin = (poses[j.parent] * j.origin).translation();
-    for (auto it = start; it != finger.links.end(); ++it) {
-      const Joint& parent = model.joints[model.links[*it].parent_joint];
-      const Eigen::Vector3d here = (poses[parent.parent] * parent.origin).translation();
-      chain += (here - origin).norm();
-      origin = here;
-      for (const auto& g : model.links[*it].geometry)
-        for (Eigen::Index i = 0; i < g.vertices->rows(); ++i)
-          lever = std::max(lever, chain + (poses[*it] * g.origin * Eigen::Vector3d(g.vertices->row(i).transpose()) - here).norm());
-    }
-    reach += std::fabs(d.rate) * lever;
-  }
-  return reach;
-}
-
 }  // namespace
 
 HandPtr load_hand(const std::string& urdf_path, const HandOptions& options) {
@@ -264,7 +236,6 @@ HandPtr load_hand(const std::string& urdf_path, const HandOptions& options) {
     }
     if (!(finger.drive_max > 0))
       throw Error(TW_ERR_PARSE, model.source + ": finger " + finger.name + " cannot close: its joints start at their limits");
-    finger.reach = finger_reach(model, finger, poses);
   }
   hand->spread_max = hand->spread.empty() ? 0.0 : INFINITY;
   for (const auto& d : hand->spread) {

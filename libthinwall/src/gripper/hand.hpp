@@ -24,7 +24,6 @@ struct Finger {
   std::vector<DrivenJoint> closing;
   int spread = -1;                 // the chain's spread joint, or -1
   double drive_max = 0;            // the drive value where every closing joint is at its limit
-  double reach = 0;                // bound of |d(point)/d(drive)| over the finger's links (m/rad)
 };
 
 // A hand: fingers, the spread drive, the palm and approach axis; immutable once built.

@@ -35,6 +35,7 @@ def rank_gripper(args, smap, keywords):
             raise ParseError(f"{jaw_error}; as a hand: {hand_error}") from None
         args.loaded_gripper = hand
         return plan_hand(smap, hand, top=args.top, seed=args.seed, ground=not args.no_ground,
+                         approaches=args.approaches,
                          nms_distance=parse_quantity(args.nms_distance, "length"),
                          nms_angle_deg=args.nms_angle, friction=args.friction,
                          epsilon_weight=args.epsilon_weight, palm_contact=args.palm_contact,
@@ -80,7 +81,8 @@ def register(subparsers) -> None:
                         help="contact plugin name or path for --gripper (default flat_pad, or "
                              "point_tip for point fingers); see `thinwall plugins`")
     parser.add_argument("--approaches", type=int, default=8,
-                        help="approach directions around each closing axis (default 8)")
+                        help="approach directions around each closing axis (default 8); for a "
+                             "hand, directions on a sphere around the object")
     parser.add_argument("--seed", type=int, default=1, help="seed of the approach angles")
     parser.add_argument("--no-ground", action="store_true",
                         help="let the gripper reach below the object's lowest point (default: the "
