@@ -42,3 +42,8 @@ __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
 from .hand import Hand, HandGrasps, ferrari_canny  # noqa: E402
 
 __all__ += ["Hand", "HandGrasps", "ferrari_canny"]
+
+# solid walls and mid-surfaces (issue 15)
+from .walls import MidSurface, Walls  # noqa: E402
+
+__all__ += ["Walls", "MidSurface"]
