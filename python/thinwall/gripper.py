@@ -58,6 +58,32 @@ def _matrix(values, count):
     return np.array(values[:16 * count], dtype=float).reshape(count, 4, 4)
 
 
+def gripper_options(config, package_path, ignore_self_collision) -> _abi.GripperOptions:
+    """The loading options of a gripper or hand: override file, package folders (list or
+    colon-separated), whether links named *_sc are ignored."""
+    options = _abi.options(_abi.GripperOptions, lib.tw_gripper_options_default)
+    if config is not None:
+        options.config_path = os.fsencode(config)
+    if package_path:
+        if not isinstance(package_path, str):
+            package_path = ":".join(os.fspath(p) for p in package_path)
+        options.package_path = os.fsencode(package_path)
+    options.ignore_self_collision = 1 if ignore_self_collision else 0
+    return options
+
+
+def link_surface(function, handle, i) -> tuple:
+    """(vertices n x 3, faces m x 3) of link i through tw_gripper_link_surface or
+    tw_hand_link_surface (counts first, then the arrays)."""
+    nv, nf = c_int32(), c_int32()
+    function(handle, i, byref(nv), byref(nf), None, None)
+    vertices = np.empty((nv.value, 3))
+    faces = np.empty((nf.value, 3), dtype=np.int32)
+    function(handle, i, byref(nv), byref(nf), vertices.ctypes.data_as(_abi.c_double_p),
+             faces.ctypes.data_as(_abi.c_int32_p))
+    return vertices, faces
+
+
 def _pose_array(pose) -> "c_double * 16":
     pose = np.ascontiguousarray(pose, dtype=float).reshape(4, 4)
     return (c_double * 16)(*pose.ravel())
@@ -107,14 +133,7 @@ class Gripper:
         """Load a URDF; ``config`` is an override JSON (default: ``<stem>.gripper.json`` beside
         the URDF when present), ``package_path`` folders (list or colon-separated) for
         ``package://`` URIs before ROS_PACKAGE_PATH."""
-        options = _abi.options(_abi.GripperOptions, lib.tw_gripper_options_default)
-        if config is not None:
-            options.config_path = os.fsencode(config)
-        if package_path:
-            if not isinstance(package_path, str):
-                package_path = ":".join(os.fspath(p) for p in package_path)
-            options.package_path = os.fsencode(package_path)
-        options.ignore_self_collision = 1 if ignore_self_collision else 0
+        options = gripper_options(config, package_path, ignore_self_collision)
         out = c_void_p()
         lib.tw_gripper_load(os.fsencode(path), byref(options), byref(out))
         return cls(_Handle(out, lib.tw_gripper_release), os.fspath(path))
@@ -184,14 +203,7 @@ class Gripper:
     def link_surface(self, link) -> tuple:
         """(vertices n x 3, faces m x 3) of a link's collision surface in its own frame."""
         i = link if isinstance(link, int) else self.links.index(link)
-        nv, nf = c_int32(), c_int32()
-        lib.tw_gripper_link_surface(self.handle, i, byref(nv), byref(nf), None, None)
-        vertices = np.empty((nv.value, 3))
-        faces = np.empty((nf.value, 3), dtype=np.int32)
-        lib.tw_gripper_link_surface(self.handle, i, byref(nv), byref(nf),
-                                    vertices.ctypes.data_as(_abi.c_double_p),
-                                    faces.ctypes.data_as(_abi.c_int32_p))
-        return vertices, faces
+        return link_surface(lib.tw_gripper_link_surface, self.handle, i)
 
     def surface(self, pose=None, width=None) -> tuple:
         """The whole non-ignored collision surface (vertices, faces) with the root at ``pose``

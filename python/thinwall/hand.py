@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import os
-from ctypes import byref, c_char_p, c_double, c_int32, c_void_p
+from ctypes import byref, c_char_p, c_double, c_void_p
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,14 +52,8 @@ class Hand:
     def from_urdf(cls, path, config=None, package_path=None, ignore_self_collision=True) -> "Hand":
         """Load a URDF as a hand; ``config`` is the override JSON (default:
         ``<stem>.gripper.json`` beside the URDF when present; docs/grippers.md)."""
-        options = _abi.options(_abi.GripperOptions, lib.tw_gripper_options_default)
-        if config is not None:
-            options.config_path = os.fsencode(config)
-        if package_path:
-            if not isinstance(package_path, str):
-                package_path = ":".join(os.fspath(p) for p in package_path)
-            options.package_path = os.fsencode(package_path)
-        options.ignore_self_collision = 1 if ignore_self_collision else 0
+        from .gripper import gripper_options
+        options = gripper_options(config, package_path, ignore_self_collision)
         out = c_void_p()
         lib.tw_hand_load(os.fsencode(path), byref(options), byref(out))
         return cls(_Handle(out, lib.tw_hand_release), path)
@@ -96,15 +90,9 @@ class Hand:
 
     def link_surface(self, link) -> tuple:
         """(vertices n x 3, faces m x 3) of a link's collision surface in its own frame."""
+        from .gripper import link_surface
         i = link if isinstance(link, int) else self.links.index(link)
-        nv, nf = c_int32(), c_int32()
-        lib.tw_hand_link_surface(self.handle, i, byref(nv), byref(nf), None, None)
-        vertices = np.empty((nv.value, 3))
-        faces = np.empty((nf.value, 3), dtype=np.int32)
-        lib.tw_hand_link_surface(self.handle, i, byref(nv), byref(nf),
-                                 vertices.ctypes.data_as(_abi.c_double_p),
-                                 faces.ctypes.data_as(_abi.c_int32_p))
-        return vertices, faces
+        return link_surface(lib.tw_hand_link_surface, self.handle, i)
 
     def surface(self, pose=None, joints=None) -> tuple:
         """The whole collision surface (vertices, faces) with the root at ``pose`` (object

@@ -21,7 +21,7 @@ const std::string kBarrett = "grippers/barrett_hand/bhand_model.urdf";
 const std::string kBarrettConfig = std::string(TW_SOURCE_DIR) + "/grippers/barrett_hand/bhand_model.gripper.json";
 
 tw::gripper::HandPtr barrett(bool with_override) {
-  tw::gripper::HandOptions o;
+  tw::gripper::GripperOptions o;
   if (with_override) o.config_path = kBarrettConfig;
   return tw::gripper::load_hand(tw_test::asset(kBarrett), o);
 }
@@ -122,7 +122,7 @@ TEST(Hand, BarrettFingersSpreadAndCouplingFromTheUrdfAndTheOverride) {
 
 TEST(Hand, ParallelJawUrdfIsNotAHandAndAMissingOverrideIsNamed) {
   TW_REQUIRE_ASSETS();
-  tw::gripper::HandOptions o;
+  tw::gripper::GripperOptions o;
   EXPECT_THROW(tw::gripper::load_hand(tw_test::asset("grippers/franka_panda_hand/panda_hand.urdf"), o), tw::Error)
       << "one finger chain driven, the other a mimic: not a hand";
   o.config_path = std::string(TW_SOURCE_DIR) + "/grippers/barrett_hand/missing.json";

@@ -128,7 +128,7 @@ TW_API tw_status tw_hand_load(const char* urdf_path, const tw_gripper_options* o
     require(out, "tw_hand_load", "out");
     *out = nullptr;
     const auto o = read_options(options, tw_gripper_options_default, "tw_hand_load");
-    gripper::HandOptions ho;
+    gripper::GripperOptions ho;
     if (o.config_path) ho.config_path = o.config_path;
     ho.load = load_options(o);
     auto hand = gripper::load_hand(urdf_path, ho);

@@ -126,7 +126,7 @@ double away_from_limit(const Joint& j, double value) { return value >= j.upper &
 
 }  // namespace
 
-HandPtr load_hand(const std::string& urdf_path, const HandOptions& options) {
+HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
   std::string config_path = options.config_path;
   if (config_path.empty()) {
     fs::path beside = fs::path(urdf_path).parent_path() / (fs::path(urdf_path).stem().string() + ".gripper.json");

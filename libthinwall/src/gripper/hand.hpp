@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gripper/model.hpp"
+#include "gripper/parallel_jaw.hpp"
 
 namespace tw::gripper {
 
@@ -45,15 +46,9 @@ struct Hand {
 
 using HandPtr = std::shared_ptr<const Hand>;
 
-// What loading a hand may be told.
-struct HandOptions {
-  LoadOptions load;
-  std::string config_path;  // override JSON; "" = <urdf stem>.gripper.json beside the URDF if present
-};
-
-// Loads a URDF as a hand: fingers from the tree, closing directions and spread joints derived, or
+// Loads a URDF as a hand (options as for parallel jaws: loading, override file): fingers from the tree, closing directions and spread joints derived, or
 // read from the override file ("closing_joints", "spread_joints", "approach"; docs/grippers.md).
 // TW_ERR_PARSE names the file and what could not be derived.
-HandPtr load_hand(const std::string& urdf_path, const HandOptions& options);
+HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options);
 
 }  // namespace tw::gripper
