@@ -40,6 +40,11 @@ from .plugins import plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
 
+# hands (issue 12)
+from .hand import Hand, HandGrasps, ferrari_canny  # noqa: E402
+
+__all__ += ["Hand", "HandGrasps", "ferrari_canny"]
+
 # solid walls and mid-surfaces (issue 15)
 from .walls import MidSurface, Walls  # noqa: E402
 
