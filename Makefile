@@ -19,7 +19,14 @@ JOBS ?= 2
 # (they run in the normal build).
 ASAN_EXCLUDE ?= validation|benchmark|Ycb
 
-.PHONY: demo test setup apt venv build build-asan test-c test-asan test-python clean
+# OpenBLAS's kernel for this CPU, set for every recipe (ctest, the CLI, pytest) when OpenBLAS's
+# own choice here would be a generic one (issue 9; empty, and nothing set, otherwise).
+BLAS_CORE := $(shell $(PYTHON_FOR_VENV) python/thinwall/_blas_core.py 2>/dev/null)
+ifneq ($(BLAS_CORE),)
+export OPENBLAS_CORETYPE := $(BLAS_CORE)
+endif
+
+.PHONY: demo test blas-core setup apt venv build build-asan test-c test-asan test-python clean
 
 # The whole chain on the built-in bottle: stiffness map, scores, best grasps, Fig. 1-style PNG.
 demo: setup build
@@ -28,6 +35,10 @@ demo: setup build
 test: setup build test-c test-asan test-python
 
 setup: apt venv
+
+# What every recipe sees of the BLAS kernel choice above (tests/python/test_blas.py).
+blas-core:
+	@echo "OPENBLAS_CORETYPE=$$OPENBLAS_CORETYPE"
 
 apt:
 	@missing=$$(for p in $(APT_PACKAGES); do \

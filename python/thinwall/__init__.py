@@ -3,8 +3,13 @@
 A Python front end over the libthinwall C ABI (ctypes). Start with :class:`Mesh`,
 :class:`Model` and :meth:`Model.stiffness_map`; see the README and docs/.
 """
-from ._abi import HEADER_VERSION
-from ._abi import lib as _lib
+# OpenBLAS chooses its kernel when it loads: choose it for this CPU before anything loads it.
+from . import _blas_core
+
+_blas_core.choose_before_load()
+
+from ._abi import HEADER_VERSION  # noqa: E402
+from ._abi import lib as _lib  # noqa: E402
 from .errors import (CancelledError, InternalError, InvalidArgumentError, LibraryNotFoundError,
                      MeshError, MismatchError, OutOfMemoryError, ParseError, PluginError,
                      SingularModelError, ThinwallError, ThinwallIOError, VersionMismatchError)
@@ -37,3 +42,9 @@ __all__ += ["StiffnessMap"]
 from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
+
+# system information (issue 9)
+from .system import blas_info, warn_if_generic_blas  # noqa: E402
+
+__all__ += ["blas_info"]
+warn_if_generic_blas()

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import errors
 
-HEADER_VERSION = (0, 1, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
+HEADER_VERSION = (0, 2, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
 
 c_double_p = POINTER(c_double)
 c_int32_p = POINTER(c_int32)
@@ -49,7 +49,8 @@ class MeshReport(ctypes.Structure):
 
 class AntipodeOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("pinch", c_int), ("up", c_double * 3),
-                ("min_distance", c_double), ("max_angle_deg", c_double)]
+                ("min_distance", c_double), ("max_angle_deg", c_double),
+                ("max_pinch_width", c_double)]
 
 
 class ModelOptions(ctypes.Structure):
@@ -66,7 +67,20 @@ class ModelInfo(ctypes.Structure):
                 ("nnz_factor", c_int64), ("assembly_seconds", c_double),
                 ("symbolic_seconds", c_double), ("numeric_seconds", c_double),
                 ("youngs_modulus", c_double), ("poisson_ratio", c_double),
-                ("min_thickness", c_double), ("max_thickness", c_double)]
+                ("min_thickness", c_double), ("max_thickness", c_double),
+                ("factor_flops", c_double), ("inversion_flops", c_double),
+                ("paired_vertices", c_int32), ("reused_analysis", c_int32)]
+
+
+class BlasInfo(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("library", c_char * 256), ("config", c_char * 128),
+                ("core", c_char * 32), ("recommended_core", c_char * 32), ("generic", c_int),
+                ("threads", c_int), ("dgemm_gflops", c_double)]
+
+
+class ReferenceFactorization(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("analyse_seconds", c_double),
+                ("factor_seconds", c_double), ("nnz_factor", c_int64), ("flops", c_double)]
 
 
 class StiffnessOptions(ctypes.Structure):
@@ -253,6 +267,9 @@ _FUNCTIONS = [
     ("tw_plan_options_default", [POINTER(PlanOptions)], None),
     ("tw_plan", [c_void_p, c_void_p, POINTER(PlanOptions), PROGRESS_FN, c_void_p,
                  POINTER(c_void_p)], _STATUS),
+    # ---- BLAS kernel (issue 9)
+    ("tw_blas_get_info", [c_double, POINTER(BlasInfo)], _STATUS),
+    ("tw_model_time_reference", [c_void_p, POINTER(ReferenceFactorization)], _STATUS),
 ]
 
 

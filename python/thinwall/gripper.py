@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from ctypes import byref, c_char_p, c_double, c_int32, c_void_p
 from dataclasses import dataclass
 
@@ -326,4 +327,7 @@ def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8,
         struct.contact_config = keep[-1]
     out = c_void_p()
     lib.tw_plan(_pointer(smap), gripper.handle, byref(struct), _abi.PROGRESS_FN(), None, byref(out))
-    return grasps_from_set(out)
+    grasps = grasps_from_set(out)
+    for message in grasps.provenance.get("warnings", []):
+        warnings.warn(f"thinwall.plan: {message}", RuntimeWarning, stacklevel=2)
+    return grasps

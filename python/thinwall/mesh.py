@@ -238,8 +238,9 @@ class Mesh:
         return text.value.decode()
 
     def antipodes(self, pinch="auto", up=(0.0, 0.0, 1.0), min_distance=0.0,
-                  max_angle_deg=90.0) -> Antipodes:
-        """Antipode of every vertex by ray casts; pinch is 'normal', 'horizontal' or 'auto'."""
+                  max_angle_deg=90.0, max_pinch_width=0.15) -> Antipodes:
+        """Antipode of every vertex by ray casts; pinch is 'normal', 'horizontal' or 'auto'; a
+        partner farther than max_pinch_width (metres, math.inf = no limit) does not count."""
         struct = _abi.options(_abi.AntipodeOptions, lib.tw_antipode_options_default)
         if isinstance(pinch, str):
             if pinch not in _PINCH:
@@ -249,6 +250,7 @@ class Mesh:
         struct.up = (c_double * 3)(*[float(u) for u in up])
         struct.min_distance = min_distance
         struct.max_angle_deg = max_angle_deg
+        struct.max_pinch_width = _length(max_pinch_width)
         nv = self.vertex_count
         partner = np.empty(nv, np.int32)
         point = np.empty((nv, 3), np.float64)

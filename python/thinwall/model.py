@@ -48,11 +48,14 @@ class Model:
     override the material preset; fixture 'base' clamps the vertices within base_tolerance
     (default 1e-3 of the height) of the lowest point along ``up``, 'free' removes rigid-body
     modes by inertia relief; pinch ('auto', 'normal', 'horizontal') chooses how each vertex's
-    load partner is found; progress: True for a bar on stderr, or ``f(fraction, stage)``.
+    load partner is found; max_pinch_width (metres or '150mm', default 0.15; math.inf for no
+    limit): a partner farther than that is not a pinch (the horizontal rule is tried, else the
+    vertex is single); progress: True for a bar on stderr, or ``f(fraction, stage)``.
     """
 
     def __init__(self, mesh, material="pet", thickness=3.5e-4, E=None, nu=None, fixture="base",
-                 up=(0.0, 0.0, 1.0), pinch="auto", base_tolerance=None, progress=False, threads=0):
+                 up=(0.0, 0.0, 1.0), pinch="auto", base_tolerance=None, progress=False, threads=0,
+                 max_pinch_width=0.15):
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh must be a thinwall.Mesh, got {type(mesh).__name__}")
         o = _abi.options(_abi.ModelOptions, lib.tw_model_options_default)
@@ -86,6 +89,7 @@ class Model:
             raise ValueError(f"pinch must be one of {', '.join(_PINCH)}, got {pinch!r}")
         o.antipodes.pinch = _PINCH[pinch]
         o.antipodes.up = (c_double * 3)(*up)
+        o.antipodes.max_pinch_width = _quantity(max_pinch_width, "length", "max_pinch_width")
         if base_tolerance is not None:
             o.base_tolerance = _quantity(base_tolerance, "length", "base_tolerance")
         o.threads = int(threads)
@@ -116,6 +120,13 @@ class Model:
         info = _abi.out_struct(_abi.ModelInfo)
         lib.tw_model_get_info(self._handle.pointer, byref(info))
         return {name: getattr(info, name) for name in _INFO_FIELDS}
+
+    def time_reference(self) -> dict:
+        """The benchmark unit: one CHOLMOD analyse + factor of this model's stiffness without the
+        pinch pairs, timed now (analyse_seconds, factor_seconds, nnz_factor, flops)."""
+        out = _abi.out_struct(_abi.ReferenceFactorization)
+        lib.tw_model_time_reference(self._handle.pointer, byref(out))
+        return {name: getattr(out, name) for name, _ in out._fields_ if name != "struct_size"}
 
     def _ids(self, ids) -> np.ndarray:
         ids = np.ascontiguousarray(np.atleast_1d(ids))

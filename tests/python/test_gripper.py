@@ -143,3 +143,25 @@ def test_same_seed_same_ranking(maps):
     assert [x.vertices.tolist() for x in a] == [x.vertices.tolist() for x in b]
     assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
     assert a.provenance["seed"] == 3 and a.provenance["contact_model"]["name"] == "flat_pad"
+
+
+@needs_assets
+def test_planner_warns_when_the_gripper_opens_wider_than_the_maps_max_pinch_width(tmp_path):
+    """Issue 9: a map built with max_pinch_width 0.05 m leaves wider pinches unpaired; the WSG 50
+    opens to 0.104 m, so the plan warns (provenance "warnings" and a RuntimeWarning), also after
+    a .twmap round trip; the default 0.15 m map plans without a warning."""
+    import warnings
+
+    from thinwall import shapes
+    mesh, thickness = shapes.bottle(resolution=32)
+    g = thinwall.Gripper.from_urdf(ASSETS / GRIPPERS["wsg50"][0])
+    narrow = thinwall.Model(mesh, thickness=thickness, max_pinch_width=0.05).stiffness_map()
+    narrow.save(tmp_path / "narrow.twmap")
+    for smap in (narrow, thinwall.StiffnessMap.load(tmp_path / "narrow.twmap")):
+        with pytest.warns(RuntimeWarning, match="wider than the map's max_pinch_width 0.05 m"):
+            grasps = thinwall.plan(smap, g, top=2, max_pairs=50)
+        assert len(grasps.provenance["warnings"]) == 1
+    default = thinwall.Model(mesh, thickness=thickness).stiffness_map()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert thinwall.plan(default, g, top=2, max_pairs=50).provenance["warnings"] == []

@@ -127,3 +127,27 @@ def test_stiffness_map_entries_equal_the_paired_direct_solve(cylinder, fixture):
         u = model.solve([x, y], [-10.0 * n[x], -10.0 * n[y]])
         assert smap.stiffness[x] == pytest.approx(10.0 / np.linalg.norm(u[x]), rel=1e-8)
         np.testing.assert_allclose(smap.displacement[x], u[x], rtol=0, atol=1e-8 * np.linalg.norm(u[x]))
+
+
+def test_a_second_model_of_the_same_pattern_reuses_the_analysis_and_gives_the_fresh_map():
+    """Issue 9: another material or thickness on the same mesh keeps the pattern, so the ordering
+    and symbolic analysis of a live model are reused; the map equals a fresh model's to 1e-12
+    relative. Another fixture changes the pattern and is analysed afresh."""
+    import gc
+    from thinwall.model import Model
+    mesh, thickness = shapes.bottle(resolution=32)
+    first = Model(mesh, material="pet", thickness=thickness)
+    assert first.info["reused_analysis"] == 0
+    second = Model(mesh, material="hdpe", thickness=1.5 * thickness)
+    assert second.info["reused_analysis"] == 1
+    assert Model(mesh, material="hdpe", fixture="free").info["reused_analysis"] == 0
+    reused = second.stiffness_map()
+    del first, second
+    gc.collect()
+    fresh_model = Model(mesh, material="hdpe", thickness=1.5 * thickness)
+    assert fresh_model.info["reused_analysis"] == 0, "nothing of the released models is kept"
+    fresh = fresh_model.stiffness_map()
+    free = np.isfinite(fresh.stiffness)
+    assert np.array_equal(reused.antipode, fresh.antipode)
+    assert np.abs(reused.stiffness[free] / fresh.stiffness[free] - 1).max() <= 1e-12
+    assert np.abs(reused.compliance - fresh.compliance).max() <= 1e-12 * np.abs(fresh.compliance).max()

@@ -203,3 +203,48 @@ def test_summary_counts_flags(smap):
     assert summary["paired"] + summary["single"] + summary["clamped"] == summary["vertices"]
     assert summary["stiffness"]["min"] <= summary["stiffness"]["median"] <= summary["stiffness"]["max"]
     json.dumps(summary)
+
+
+def test_max_pinch_width_changes_only_the_pinches_wider_than_it():
+    """A tall bottle (0.4 m: its cap and shoulder pair through the body farther than 0.15 m): with
+    max_pinch_width 0.15 m each such vertex gets the horizontal partner (within 0.15 m) or none
+    (SINGLE); every other vertex keeps its partner, and its map values equal the unlimited map's
+    to 1e-10 relative (the compliance blocks do not depend on which other pairs are in the pattern)."""
+    import math
+    mesh, thickness = shapes.bottle(height=0.4, resolution=32)
+    unlimited = Model(mesh, thickness=thickness, max_pinch_width=math.inf)
+    limited = Model(mesh, thickness=thickness, max_pinch_width="150mm")
+    wide, narrow = mesh.antipodes(max_pinch_width=math.inf), mesh.antipodes(max_pinch_width=0.15)
+    a, b = unlimited.stiffness_map(), limited.stiffness_map()
+    assert np.array_equal(a.antipode, wide.partner) and np.array_equal(b.antipode, narrow.partner)
+
+    too_wide = wide.distance > 0.15
+    assert too_wide.sum() >= 10, "the test object must have pinches wider than the limit"
+    horizontal = b.rule[too_wide] == 2
+    assert np.all(narrow.distance[too_wide][horizontal] <= 0.15)
+    single = b.rule[too_wide] == 0
+    assert np.all(horizontal | single)
+    free = (b.flags[too_wide] & CLAMPED) == 0
+    assert np.all((b.flags[too_wide][single & free] & SINGLE) != 0)
+    assert horizontal.any() and single.any(), (horizontal.sum(), single.sum())
+
+    same = (a.antipode == b.antipode) & ~too_wide & ((a.flags & CLAMPED) == 0)
+    assert same.sum() > 0.5 * mesh.vertex_count
+    assert np.array_equal(a.rule[same], b.rule[same])
+    relative = np.abs(b.stiffness[same] - a.stiffness[same]) / a.stiffness[same]
+    assert relative.max() <= 1e-10, relative.max()
+    scale = np.abs(a.displacement[same]).max()
+    assert np.abs(b.displacement[same] - a.displacement[same]).max() <= 1e-10 * scale
+    assert np.abs(b.partner_displacement[same] - a.partner_displacement[same]).max() <= 1e-10 * scale
+    assert b.provenance["antipodes"]["max_pinch_width"] == 0.15
+    assert a.provenance["antipodes"]["max_pinch_width"] is None, "no limit is recorded as null"
+    assert ((b.flags & PAIRED) != 0).sum() < ((a.flags & PAIRED) != 0).sum()
+
+
+def test_max_pinch_width_is_checked():
+    mesh, thickness = shapes.cylinder(resolution=32)
+    for bad in (0.0, -0.1, float("nan")):
+        with pytest.raises(thinwall.InvalidArgumentError, match="max_pinch_width"):
+            Model(mesh, thickness=thickness, max_pinch_width=bad)
+        with pytest.raises(thinwall.InvalidArgumentError, match="max_pinch_width"):
+            mesh.antipodes(max_pinch_width=bad)

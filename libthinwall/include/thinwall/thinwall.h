@@ -32,7 +32,7 @@ extern "C" {
 /*---- Version ---------------------------------------------------------------------------------*/
 
 #define TW_VERSION_MAJOR 0
-#define TW_VERSION_MINOR 1
+#define TW_VERSION_MINOR 2
 #define TW_VERSION_PATCH 0
 /* The header's version as one number, MAJOR*10000 + MINOR*100 + PATCH. */
 #define TW_VERSION (TW_VERSION_MAJOR * 10000 + TW_VERSION_MINOR * 100 + TW_VERSION_PATCH)
@@ -182,6 +182,9 @@ typedef struct tw_antipode_options {
   double up[3];        /* up axis for the horizontal pinch; (0, 0, 1) */
   double min_distance; /* hits closer than this are ignored (metres); 0 = 1e-4 x diagonal */
   double max_angle_deg;/* partner normal must be within this of -ray direction; 90 */
+  double max_pinch_width; /* metres; 0.15. A normal-rule partner farther than this is replaced by
+                           * the horizontal one (under TW_PINCH_AUTO); a partner still farther
+                           * leaves the vertex without one (SINGLE). INFINITY = no limit. */
 } tw_antipode_options;
 
 /* Fill antipode options with the defaults above. */
@@ -222,6 +225,10 @@ typedef struct tw_model_info {
   int64_t nnz_factor;    /* nonzeros of the Cholesky factor */
   double assembly_seconds, symbolic_seconds, numeric_seconds;
   double youngs_modulus, poisson_ratio, min_thickness, max_thickness;
+  double factor_flops;    /* flops of the numeric factorization (issue 9) */
+  double inversion_flops; /* flops of the selected inversion a stiffness map runs */
+  int32_t paired_vertices;  /* vertices with a free load partner in the factor's pattern */
+  int32_t reused_analysis;  /* 1: the symbolic analysis and ordering came from an earlier model */
 } tw_model_info;
 
 /* Young's modulus (Pa), Poisson's ratio and density (kg/m^3) of a named material preset. */
@@ -569,6 +576,40 @@ TW_API void tw_plan_options_default(tw_plan_options* options);
  * top N; each grasp carries the root pose, width, joint values by name, scores, provenance. */
 TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan_options* options,
                          tw_progress_fn progress, void* user, tw_grasp_set* out);
+
+/*---- BLAS kernel (issue 9) -------------------------------------------------------------------*/
+
+/* The BLAS the library runs on. OpenBLAS picks its kernel when it loads and reads the environment
+ * variable OPENBLAS_CORETYPE only then; on a CPU it does not recognise (e.g. some cloud VMs) it
+ * falls back to a generic kernel (Prescott) that runs the factorization 3-10x slower. When
+ * generic is 1, start the program with OPENBLAS_CORETYPE=<recommended_core>. */
+typedef struct tw_blas_info {
+  size_t struct_size;
+  char library[256];         /* file of the loaded OpenBLAS */
+  char config[128];          /* openblas_get_config(), e.g. "OpenBLAS 0.3.21 DYNAMIC_ARCH ..." */
+  char core[32];             /* the kernel in use, openblas_get_corename(), e.g. "Haswell" */
+  char recommended_core[32]; /* the kernel the CPU's feature flags call for ("" without AVX2) */
+  int generic;               /* 1: the kernel leaves the CPU's AVX2 / AVX-512 unused */
+  int threads;               /* OpenBLAS threads */
+  double dgemm_gflops;       /* dgemm speed measured for dgemm_seconds (n = 1024); 0 if not asked */
+} tw_blas_info;
+
+/* Which BLAS library, kernel and threads the library runs on; with dgemm_seconds > 0 also
+ * measures dgemm GFLOP/s for about that long (<= 60 s). info->struct_size must be set. */
+TW_API tw_status tw_blas_get_info(double dgemm_seconds, tw_blas_info* info);
+
+/* The benchmark unit of docs/stiffness_map.md: one CHOLMOD analyse + factor of a model's
+ * stiffness without its pinch pairs (CHOLMOD's default orderings, supernodal), timed now. */
+typedef struct tw_reference_factorization {
+  size_t struct_size;
+  double analyse_seconds, factor_seconds; /* the unit is their sum */
+  int64_t nnz_factor;                     /* nonzeros of that factor */
+  double flops;                           /* of that factorization (CHOLMOD's count) */
+} tw_reference_factorization;
+
+/* Reassemble the model's stiffness without the pair pattern and time CHOLMOD's analyse + factor
+ * of it in this process, under its BLAS (to state other timings as ratios); out->struct_size set. */
+TW_API tw_status tw_model_time_reference(tw_model model, tw_reference_factorization* out);
 
 #ifdef __cplusplus
 }

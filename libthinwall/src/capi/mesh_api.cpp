@@ -196,6 +196,7 @@ TW_API void tw_antipode_options_default(tw_antipode_options* o) {
   o->up[0] = 0, o->up[1] = 0, o->up[2] = 1;
   o->min_distance = 0;
   o->max_angle_deg = 90;
+  o->max_pinch_width = 0.15;
 }
 
 TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* options, int32_t* partner,
@@ -215,6 +216,9 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
     require_finite(o.max_angle_deg, f, "options.max_angle_deg", true);
     if (o.max_angle_deg > 180)
       throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.max_angle_deg must be in (0, 180]");
+    if (!(o.max_pinch_width > 0))
+      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.max_pinch_width must be > 0 metres (INFINITY for "
+                                                            "no limit)");
     tw::compute_antipodes(m, o, partner, hit_point, distance, rule);
   });
 }

@@ -5,6 +5,7 @@
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
 #include "fem/model.hpp"
+#include "fem/reference_unit.hpp"
 
 namespace {
 
@@ -141,6 +142,22 @@ TW_API tw_status tw_model_coupling(tw_model model, int32_t k, const int32_t* ids
       for (int a = 0; a < 3; ++a) d[3 * c + a] /= length;
     }
     tw::fem::coupling(m, id, d, normal, block);
+  });
+}
+
+TW_API tw_status tw_model_time_reference(tw_model model, tw_reference_factorization* out) {
+  return guard([&] {
+    const char* fn = "tw_model_time_reference";
+    const tw::fem::Model& m = model_of(model, fn);
+    require(out, fn, "out");
+    const tw::fem::ReferenceFactorization r = tw::fem::time_reference_factorization(m, 0);
+    tw_reference_factorization value{};
+    value.struct_size = sizeof value;
+    value.analyse_seconds = r.analyse_seconds;
+    value.factor_seconds = r.factor_seconds;
+    value.nnz_factor = r.nnz_factor;
+    value.flops = r.flops;
+    tw::capi::write_struct(value, out, fn);
   });
 }
 

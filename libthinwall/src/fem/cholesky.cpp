@@ -27,6 +27,7 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -159,9 +160,62 @@ struct SupernodeTree {
   std::vector<int64_t> subtrees;     // roots, largest subtree first
 };
 
+// Flops of one supernode's factorization step (nc columns, r rows below its diagonal block):
+// potrf, the solve for L_RJ, the update L_RJ L_RJ^T (lower half).
+double factor_step_flops(double nc, double r) { return nc * nc * nc / 3 + r * nc * nc + r * r * nc + 1; }
+
+// Flops of one supernode's selected-inversion step: trtri + lauum, trmm, symm, the lower half
+// of Y^T Z_RJ, and the gather of Z_RR.
+double inversion_step_flops(double nc, double r) { return 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1; }
+
 [[noreturn]] void throw_cholmod(const cholmod_common& c, const char* what) {
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
   throw Error(TW_ERR_INTERNAL, std::string("CHOLMOD ") + what + " failed with status " + std::to_string(c.status));
+}
+
+// The symbolic analysis of one pattern (the METIS ordering and CHOLMOD's symbolic supernodal
+// factor), shared by every factorization of that pattern while one of them lives: a second
+// model of the same mesh and pattern (another material or thickness) skips ordering and analysis.
+struct SymbolicAnalysis {
+  std::array<uint64_t, 2> key{};  // two independent 64-bit hashes of the pattern
+  cholmod_common common;
+  cholmod_factor* symbolic = nullptr;
+  SymbolicAnalysis() { start_common(common); }
+  ~SymbolicAnalysis() {
+    cholmod_l_free_factor(&symbolic, &common);
+    cholmod_l_finish(&common);
+  }
+};
+
+// Hashes of a pattern (n, column pointers, row indices): FNV-1a and a multiply-xorshift mix.
+std::array<uint64_t, 2> pattern_key(int64_t n, const std::vector<int64_t>& colptr, const std::vector<int64_t>& rowind) {
+  std::array<uint64_t, 2> h{1469598103934665603ull, static_cast<uint64_t>(n) * 0x9e3779b97f4a7c15ull};
+  auto add = [&](uint64_t v) {
+    h[0] = (h[0] ^ v) * 1099511628211ull;
+    h[1] = (h[1] ^ (v + 0x9e3779b97f4a7c15ull + (h[1] << 6) + (h[1] >> 2))) * 0xbf58476d1ce4e5b9ull;
+  };
+  for (int64_t v : colptr) add(static_cast<uint64_t>(v));
+  for (int64_t v : rowind) add(static_cast<uint64_t>(v));
+  return h;
+}
+
+// The live analyses, looked up by pattern key.
+std::mutex analyses_mutex;
+std::vector<std::weak_ptr<SymbolicAnalysis>> live_analyses;
+
+std::shared_ptr<SymbolicAnalysis> find_analysis(const std::array<uint64_t, 2>& key) {
+  std::lock_guard<std::mutex> lock(analyses_mutex);
+  live_analyses.erase(std::remove_if(live_analyses.begin(), live_analyses.end(),
+                                     [](const std::weak_ptr<SymbolicAnalysis>& a) { return a.expired(); }),
+                      live_analyses.end());
+  for (const auto& weak : live_analyses)
+    if (auto analysis = weak.lock(); analysis && analysis->key == key) return analysis;
+  return nullptr;
+}
+
+void remember_analysis(const std::shared_ptr<SymbolicAnalysis>& analysis) {
+  std::lock_guard<std::mutex> lock(analyses_mutex);
+  live_analyses.push_back(analysis);
 }
 
 }  // namespace
@@ -171,6 +225,8 @@ struct SparseCholesky::Impl {
   cholmod_factor* factor = nullptr;
   int32_t n = 0;
   double symbolic_seconds = 0, numeric_seconds = 0;
+  std::shared_ptr<SymbolicAnalysis> analysis;  // this pattern's, shared with other factors of it
+  bool reused_analysis = false;
   std::vector<int64_t> inverse_perm;  // original equation -> position in elimination order
   std::vector<int64_t> super_of;      // position in elimination order -> supernode
   mutable std::mutex pool_mutex;
@@ -405,12 +461,26 @@ SparseCholesky::SparseCholesky(const LowerCsc& a, const std::vector<std::pair<in
   cholmod_sparse matrix = lower_view(a.n, rowind.size(), colptr.data(), rowind.data(), values.data());
 
   auto start = Clock::now();
-  std::vector<int64_t> order = supervariable_order(colptr, rowind, a.n, m.common);
-  if (!order.empty()) {
-    m.common.method[0].ordering = CHOLMOD_GIVEN;
-    m.factor = cholmod_l_analyze_p(&matrix, order.data(), nullptr, 0, &m.common);
+  const std::array<uint64_t, 2> key = pattern_key(a.n, colptr, rowind);
+  m.analysis = find_analysis(key);
+  m.reused_analysis = m.analysis != nullptr;
+  if (m.reused_analysis) {
+    m.factor = cholmod_l_copy_factor(m.analysis->symbolic, &m.common);
   } else {
-    m.factor = cholmod_l_analyze(&matrix, &m.common);
+    std::vector<int64_t> order = supervariable_order(colptr, rowind, a.n, m.common);
+    if (!order.empty()) {
+      m.common.method[0].ordering = CHOLMOD_GIVEN;
+      m.factor = cholmod_l_analyze_p(&matrix, order.data(), nullptr, 0, &m.common);
+    } else {
+      m.factor = cholmod_l_analyze(&matrix, &m.common);
+    }
+    if (m.factor) {
+      m.analysis = std::make_shared<SymbolicAnalysis>();
+      m.analysis->key = key;
+      m.analysis->symbolic = cholmod_l_copy_factor(m.factor, &m.analysis->common);
+      if (!m.analysis->symbolic) throw_cholmod(m.analysis->common, "copy of the symbolic analysis");
+      remember_analysis(m.analysis);
+    }
   }
   if (!m.factor) throw_cholmod(m.common, "symbolic analysis");
   m.symbolic_seconds = seconds_since(start);
@@ -451,7 +521,10 @@ int64_t SparseCholesky::factor_nonzeros() const {
   return total;
 }
 
+double SparseCholesky::factor_flops() const { return impl_->split_tree(1, factor_step_flops).total; }
+double SparseCholesky::inversion_flops() const { return impl_->split_tree(1, inversion_step_flops).total; }
 double SparseCholesky::symbolic_seconds() const { return impl_->symbolic_seconds; }
+bool SparseCholesky::reused_analysis() const { return impl_->reused_analysis; }
 double SparseCholesky::numeric_seconds() const { return impl_->numeric_seconds; }
 
 void SparseCholesky::solve(const double* b, int32_t k, double* x) const {
@@ -617,8 +690,7 @@ void SparseCholesky::Impl::factorize(const LowerCsc& a, int threads) {
         [] {});
   }
 
-  const SupernodeTree tree =
-      split_tree(threads, [](double nc, double r) { return nc * nc * nc / 3 + r * nc * nc + r * r * nc + 1; });
+  const SupernodeTree tree = split_tree(threads, factor_step_flops);
   std::vector<char> shared(ns, 0);  // top supernodes: updated by several threads
   for (int64_t sn : tree.top) shared[sn] = 1;
   std::vector<std::mutex> locks(ns);
@@ -790,9 +862,7 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
 void SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress,
                                             const std::function<void(int64_t, const double*)>& take) const {
   const int64_t ns = nsuper();
-  const SupernodeTree tree = split_tree(threads, [](double nc, double r) {
-    return 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1;
-  });
+  const SupernodeTree tree = split_tree(threads, inversion_step_flops);
   const std::vector<int64_t>&parent = tree.parent, &first = tree.first, &top = tree.top, &subtrees = tree.subtrees;
   const std::vector<double>& work = tree.work;
   const double total = tree.total;

@@ -73,7 +73,13 @@ class SparseCholesky {
 
   int32_t size() const;
   int64_t factor_nonzeros() const;
+  // Flops of the numeric factorization and of the selected inversion, from the supernodes.
+  double factor_flops() const;
+  double inversion_flops() const;
   double symbolic_seconds() const;
+  // True when the symbolic analysis and ordering came from a live factorization of the same
+  // pattern (kept for reuse while any factorization of the pattern lives; nothing else is shared).
+  bool reused_analysis() const;
   double numeric_seconds() const;
 
   // X = A^-1 B for column-major n x k blocks; safe to call from several threads at once.

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include "error.hpp"
 #include "fem/assembly.hpp"
@@ -198,6 +199,8 @@ std::string provenance(const Model& m, const tw_model_options& o, double base_to
     << (o.antipodes.pinch >= 0 && o.antipodes.pinch <= 2 ? pinch_names[o.antipodes.pinch] : "?")
     << "\", \"up\": " << json_vector(Eigen::Vector3d(o.antipodes.up[0], o.antipodes.up[1], o.antipodes.up[2]))
     << ", \"min_distance\": " << o.antipodes.min_distance << ", \"max_angle_deg\": " << o.antipodes.max_angle_deg
+    << ", \"max_pinch_width\": "
+    << nlohmann::json(o.antipodes.max_pinch_width).dump()  // null: no limit
     << "}, \"element\": \"DKT + ANDES membrane (beta0 " << shell_drilling_beta0 << ")\"}";
   return s.str();
 }
@@ -237,6 +240,20 @@ void compute_rigid_modes(Model& model, int threads) {
 }
 
 }  // namespace
+
+DofNumbering model_dofs(const Model& model) {
+  const int32_t nv = model.mesh->vertex_count();
+  std::vector<char> fixed(6 * static_cast<size_t>(nv), 0);
+  for (int32_t v = 0; v < nv; ++v)
+    if (model.clamped[v]) std::fill_n(fixed.begin() + 6 * v, 6, 1);
+  DofNumbering dofs = number_dofs(nv, fixed);
+  if (model.rigid) {
+    dofs.pinned.assign(dofs.equation.size(), 0);
+    for (int32_t v = 0; v < nv; ++v)
+      for (int k = 0; k < 3; ++k) dofs.pinned[6 * v + k] = model.rigid->support[v] >> k & 1;
+  }
+  return dofs;
+}
 
 Material material_preset(const std::string& name) {
   std::string key = lower(name);
@@ -281,28 +298,21 @@ ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn pro
   const Eigen::VectorXd height = surface.vertices * m.up;
   const double low = height.minCoeff(), extent = height.maxCoeff() - low;
   const double tolerance = o.base_tolerance > 0 ? o.base_tolerance : 1e-3 * extent;
-  std::vector<char> fixed(6 * static_cast<size_t>(nv), 0);
   m.clamped.assign(nv, 0);
   if (m.fixture == TW_FIXTURE_BASE) {
     for (int32_t v = 0; v < nv; ++v)
-      if (height[v] <= low + tolerance) {
-        m.clamped[v] = 1;
-        std::fill_n(fixed.begin() + 6 * v, 6, 1);
-      }
+      if (height[v] <= low + tolerance) m.clamped[v] = 1;
   }
   if (std::all_of(m.clamped.begin(), m.clamped.end(), [](char c) { return c; }))
     throw Error(TW_ERR_MESH, "model (base fixture): every vertex lies within base_tolerance " + std::to_string(tolerance) +
                                  " m of the lowest point along up, so nothing is left to deform (is up right?)");
   check_pieces(surface, m, m.fixture);
-  DofNumbering dofs = number_dofs(nv, fixed);
   if (m.fixture == TW_FIXTURE_FREE) {
     m.rigid.emplace();
     m.rigid->centre = surface.vertices.colwise().mean().transpose();
     choose_support(surface, *m.rigid);
-    dofs.pinned.assign(dofs.equation.size(), 0);
-    for (int32_t v = 0; v < nv; ++v)
-      for (int k = 0; k < 3; ++k) dofs.pinned[6 * v + k] = m.rigid->support[v] >> k & 1;
   }
+  const DofNumbering dofs = model_dofs(m);
   m.dof_start.resize(nv);
   for (int32_t v = 0; v < nv; ++v) m.dof_start[v] = m.clamped[v] ? -1 : dofs.equation[6 * v];
 
@@ -355,6 +365,11 @@ ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn pro
   info.nnz_factor = m.factor->factor_nonzeros();
   info.symbolic_seconds = m.factor->symbolic_seconds();
   info.numeric_seconds = m.factor->numeric_seconds();
+  info.reused_analysis = m.factor->reused_analysis() ? 1 : 0;
+  info.factor_flops = m.factor->factor_flops();
+  info.inversion_flops = m.factor->inversion_flops();
+  for (int32_t v = 0; v < nv; ++v)
+    info.paired_vertices += m.dof_start[v] >= 0 && m.partner[v] >= 0 && m.partner[v] != v && m.dof_start[m.partner[v]] >= 0;
   info.youngs_modulus = m.material.youngs_modulus;
   info.poisson_ratio = m.material.poisson_ratio;
   const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());

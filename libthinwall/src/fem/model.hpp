@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Dense>
 
+#include "fem/assembly.hpp"
 #include "fem/cholesky.hpp"
 #include "mesh/mesh.hpp"
 
@@ -63,6 +64,10 @@ struct Model {
 };
 
 using ModelPtr = std::shared_ptr<const Model>;
+
+// The model's equation numbering: clamped vertices eliminated, the free fixture's 3-2-1 support
+// translations pinned (model.clamped and model.rigid->support set).
+DofNumbering model_dofs(const Model& model);
 
 // Assembles the DKT + membrane-with-drilling shell model, finds antipodes, factors once.
 // Throws TW_ERR_SINGULAR (nothing clamped, disconnected piece, zero thickness) or

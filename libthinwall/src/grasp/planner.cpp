@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -255,6 +256,23 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
   return out;
 }
 
+// Why the plan may miss grasps the gripper could make: a map whose model left pinches wider than
+// its max_pinch_width unpaired, planned with a gripper that opens wider (JSON array of messages).
+nlohmann::json pinch_width_warnings(const fem::StiffnessMap& map, const gripper::Gripper& gripper) {
+  nlohmann::json warnings = nlohmann::json::array();
+  const nlohmann::json provenance = nlohmann::json::parse(map.provenance_json, nullptr, false);
+  if (provenance.is_discarded() || !provenance.contains("antipodes")) return warnings;
+  const nlohmann::json& width = provenance["antipodes"].value("max_pinch_width", nlohmann::json());
+  if (!width.is_number() || !(gripper.width_max > width.get<double>())) return warnings;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the gripper opens to %.4g m, wider than the map's max_pinch_width %.4g m: vertices whose pinch is "
+                "wider than %.4g m are not paired in the map (rebuild the model with max_pinch_width >= %.4g m)",
+                gripper.width_max, width.get<double>(), width.get<double>(), gripper.width_max);
+  warnings.push_back(text);
+  return warnings;
+}
+
 }  // namespace
 
 void validate(const tw_plan_options& o, const char* function) {
@@ -379,7 +397,8 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
        << ",\"rejected_ground\":" << stats.rejected_ground << ",\"ground\":" << (o.ground ? "true" : "false")
        << ",\"rejected_closed\":" << stats.rejected_closed << ",\"rejected_approach\":" << stats.rejected_approach
        << ",\"collision_free\":" << stats.collision_free << ",\"collision_seconds\":" << number(stats.collision_seconds)
-       << ",\"kept\":" << set.grasps.size() << ",\"point_contacts\":" << pairs.provenance_json << "}";
+       << ",\"kept\":" << set.grasps.size() << ",\"warnings\":" << pinch_width_warnings(map, gripper).dump()
+       << ",\"point_contacts\":" << pairs.provenance_json << "}";
   set.provenance_json = json.str();
   if (stats_out) *stats_out = stats;
   report_progress(progress, user, 1.0, "done");

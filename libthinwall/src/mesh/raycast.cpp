@@ -107,6 +107,7 @@ struct Settings {
   Eigen::Vector3d up;
   double min_distance;
   double min_cos;  // cos(max_angle_deg)
+  double max_pinch_width;
 };
 
 // Checks the options and resolves min_distance = 0 to its default.
@@ -123,10 +124,14 @@ Settings settings_of(const Mesh& mesh, const tw_antipode_options& options) {
   if (!(std::isfinite(options.max_angle_deg) && options.max_angle_deg > 0 && options.max_angle_deg <= 180))
     throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: max_angle_deg must lie in (0, 180], got " +
                                              std::to_string(options.max_angle_deg));
+  if (!(options.max_pinch_width > 0))  // NaN fails too; +inf is no limit
+    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: max_pinch_width must be > 0 metres (INFINITY for no limit), got " +
+                                             std::to_string(options.max_pinch_width));
   const double diagonal =
       mesh.vertices.rows() ? (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm() : 0.0;
   const double min_distance = options.min_distance > 0 ? options.min_distance : kMinDistanceFraction * diagonal;
-  return {options.pinch, up.normalized(), min_distance, std::cos(options.max_angle_deg * M_PI / 180.0)};
+  return {options.pinch, up.normalized(), min_distance, std::cos(options.max_angle_deg * M_PI / 180.0),
+          options.max_pinch_width};
 }
 
 // Casts from vertex i (ray starting at `start`) along unit direction d: the first hit counts if
@@ -222,13 +227,20 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
     const Eigen::Vector3d start = starts.row(i).transpose();
     Antipode found;
     int32_t how = TW_ANTIPODE_NONE;
+    // A rule's partner counts only within max_pinch_width: a wider pinch is no grasp.
+    auto try_rule = [&](const Eigen::Vector3d& direction, int32_t rule) {
+      Antipode candidate;
+      if (!cast(mesh, scene, centre, s, i, start, direction, candidate) || candidate.distance > s.max_pinch_width)
+        return;
+      found = candidate;
+      how = rule;
+    };
     if (n.allFinite() && n.norm() > 0.5) {
       const Eigen::Vector3d inward = -n.normalized();
-      if (s.pinch != TW_PINCH_HORIZONTAL && cast(mesh, scene, centre, s, i, start, inward, found)) how = TW_ANTIPODE_NORMAL;
+      if (s.pinch != TW_PINCH_HORIZONTAL) try_rule(inward, TW_ANTIPODE_NORMAL);
       if (how == TW_ANTIPODE_NONE && s.pinch != TW_PINCH_NORMAL) {
         const Eigen::Vector3d horizontal = inward - inward.dot(s.up) * s.up;
-        if (horizontal.norm() >= kMinHorizontal && cast(mesh, scene, centre, s, i, start, horizontal.normalized(), found))
-          how = TW_ANTIPODE_HORIZONTAL;
+        if (horizontal.norm() >= kMinHorizontal) try_rule(horizontal.normalized(), TW_ANTIPODE_HORIZONTAL);
       }
     }
     if (partner) partner[i] = found.partner;

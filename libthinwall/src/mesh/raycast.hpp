@@ -7,7 +7,8 @@
 namespace tw {
 
 // Antipode of every vertex per DESIGN.md §5: first exit of the ray from x along -n(x); under
-// TW_PINCH_AUTO, retried along -n projected perpendicular to up. Outputs (each may be null):
+// TW_PINCH_AUTO, retried along -n projected perpendicular to up; a partner farther than
+// max_pinch_width does not count (the next rule is tried, else none). Outputs (each may be null):
 // partner vertex (nearest vertex of the hit face, -1 if none), hit point (nv x 3), distance, rule
 // (tw_antipode_rule); hit point and distance are NaN where no rule found a partner.
 void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner,

@@ -1,4 +1,5 @@
-"""``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality."""
+"""``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality;
+``thinwall info --system``: the BLAS library, its kernel and threads, and a dgemm speed."""
 from __future__ import annotations
 
 import json
@@ -16,7 +17,9 @@ def register(subparsers) -> None:
         "info", help="load and clean a mesh, print what cleaning did and the triangle quality",
         description="Load a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF) or a built-in shape "
                     f"({', '.join(BUILTIN_PREFIX + b for b in BUILTINS)}), clean it and report.")
-    parser.add_argument("mesh", metavar="MESH", help="mesh file or builtin:NAME")
+    parser.add_argument("mesh", metavar="MESH", nargs="?", help="mesh file or builtin:NAME")
+    parser.add_argument("--system", action="store_true",
+                        help="print the BLAS library, its kernel, threads and a one-second dgemm GFLOP/s")
     parser.add_argument("--scale", type=float, default=1.0,
                         help="multiply coordinates by this (0.001 for a file in millimetres)")
     parser.add_argument("--target-edge", metavar="LENGTH",
@@ -99,8 +102,35 @@ def format_text(info: dict) -> str:
     return "\n".join(lines)
 
 
+def system_summary() -> dict:
+    """The BLAS the library runs on, with a one-second dgemm measurement."""
+    from ..system import blas_info
+    return {"blas": blas_info(dgemm_seconds=1.0)}
+
+
+def format_system(info: dict) -> str:
+    """The human-readable report of ``info --system``."""
+    b = info["blas"]
+    kernel = b["core"] + (f" (GENERIC: set OPENBLAS_CORETYPE={b['recommended_core']})" if b["generic"] else "")
+    return "\n".join([
+        f"blas        {b['library']}",
+        f"config      {b['config']}",
+        f"kernel      {kernel}; the CPU's flags call for {b['recommended_core'] or 'no AVX2 kernel'}",
+        f"coretype    OPENBLAS_CORETYPE={b['openblas_coretype'] or '(unset)'}",
+        f"threads     {b['threads']}",
+        f"dgemm       {b['dgemm_gflops']:.1f} GFLOP/s (n = 1024, one second)",
+    ])
+
+
 def run(args) -> int:
     """Load, clean (and remesh) the mesh, print the report; 0 on success."""
+    if args.system:
+        system = system_summary()
+        print(json.dumps(system, indent=2) if args.json else format_system(system))
+        if args.mesh is None:
+            return 0
+    elif args.mesh is None:
+        raise ValueError("give a MESH (file or builtin:NAME), or --system")
     options = {"clean": not args.no_clean, "keep_largest_component": not args.all_components}
     target = parse_quantity(args.target_edge, "length") if args.target_edge else None
     if args.mesh.startswith(BUILTIN_PREFIX):

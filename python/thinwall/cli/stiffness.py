@@ -33,6 +33,9 @@ def register(subparsers) -> None:
                         help="clamp the base (default) or leave the object free")
     parser.add_argument("--pinch", choices=("auto", "normal", "horizontal"), default="auto",
                         help="how each vertex's load partner is found (default auto)")
+    parser.add_argument("--max-pinch-width", default="150mm", metavar="LENGTH",
+                        help="widest pinch paired (default 150mm; 'inf' for no limit): a partner "
+                             "farther away is replaced by the horizontal one, else none")
     parser.add_argument("--target-edge", metavar="LENGTH", help="remesh to this edge length, e.g. 3mm")
     parser.add_argument("--scale", type=float, default=1.0,
                         help="multiply file coordinates by this (0.001 for millimetres)")
@@ -67,6 +70,16 @@ def _mesh_and_thickness(args):
     return mesh, field if thickness is None else thickness
 
 
+def _max_pinch_width(text: str) -> float:
+    """--max-pinch-width in metres: a length with its unit, or inf."""
+    if text.strip().lower() in ("inf", "infinity", "none"):
+        return math.inf
+    width = parse_quantity(text, "length")
+    if not width > 0:
+        raise ValueError(f"--max-pinch-width must be positive, got {text}")
+    return width
+
+
 def run(args) -> int:
     from ..model import Model
     from ..stiffness_map import StiffnessMap
@@ -74,7 +87,8 @@ def run(args) -> int:
     clock = time.perf_counter()
     mesh, thickness = _mesh_and_thickness(args)
     model = Model(mesh, material=args.material, thickness=thickness, E=args.E, nu=args.nu,
-                  fixture=args.fixture, pinch=args.pinch, progress=not args.quiet)
+                  fixture=args.fixture, pinch=args.pinch, progress=not args.quiet,
+                  max_pinch_width=_max_pinch_width(args.max_pinch_width))
     model_seconds = time.perf_counter() - clock
     smap = StiffnessMap.compute(model, force=parse_quantity(args.force, "force"),
                                 progress=not args.quiet, method=args.method)
