@@ -2,6 +2,8 @@
 // AVX2 the kernel is not one of OpenBLAS's generic ones (make test sets OPENBLAS_CORETYPE when
 // OpenBLAS's own detection would pick one); dgemm speed on request; refusals.
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,13 +12,18 @@
 
 namespace {
 
+// AVX2 and FMA among the first CPU's flags in /proc/cpuinfo (an oracle independent of the
+// library's own __builtin_cpu_supports check).
 bool cpu_has_avx2() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("flags", 0) == 0) {
+      std::istringstream words(line.substr(line.find(':') + 1));
+      bool avx2 = false, fma = false;
+      for (std::string flag; words >> flag;) avx2 |= flag == "avx2", fma |= flag == "fma";
+      return avx2 && fma;
+    }
   return false;
-#endif
 }
 
 tw_blas_info blas_info(double seconds = 0) {
