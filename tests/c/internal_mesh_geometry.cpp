@@ -24,6 +24,7 @@ tw_antipode_options default_antipode_options(int pinch = TW_PINCH_AUTO) {
   o.up[2] = 1.0;
   o.min_distance = 0;
   o.max_angle_deg = 90;
+  o.max_pinch_width = 0.15;
   return o;
 }
 
