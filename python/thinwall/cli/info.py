@@ -28,7 +28,7 @@ def register(subparsers) -> None:
     parser.add_argument("--all-components", action="store_true",
                         help="keep every connected component (default: the largest only)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, usage_error=parser.error)
 
 
 def load(spec: str, scale: float = 1.0, target_edge=None, **options):
@@ -130,7 +130,7 @@ def run(args) -> int:
         if args.mesh is None:
             return 0
     elif args.mesh is None:
-        raise ValueError("give a MESH (file or builtin:NAME), or --system")
+        args.usage_error("the following arguments are required: MESH (a file or builtin:NAME), or --system")
     options = {"clean": not args.no_clean, "keep_largest_component": not args.all_components}
     target = parse_quantity(args.target_edge, "length") if args.target_edge else None
     if args.mesh.startswith(BUILTIN_PREFIX):
