@@ -6,3 +6,7 @@ target_include_directories(shell_obstacle_course PRIVATE ${PROJECT_SOURCE_DIR}/t
 # Model build stage timings on capped cylinders of 2k, 12k and 50k vertices.
 add_executable(model_assembly model_assembly.cpp)
 target_link_libraries(model_assembly PRIVATE thinwall_internal)
+
+# What the pinch pairs cost the factor by pattern (now, a normal-aligned basis, none): issue 9.
+add_executable(pair_pattern_flops pair_pattern_flops.cpp)
+target_link_libraries(pair_pattern_flops PRIVATE thinwall_internal)

@@ -1,0 +1,74 @@
+// What the pinch pairs cost the factor, by pattern (issue 9): factor and selected-inversion flops
+// and nnz(L) of a mesh's stiffness with the model's pair pattern (3x3 translation blocks), with
+// the pattern a normal-aligned translation basis would need (each vertex's first translation
+// standing for its normal one: x's three translations with y's normal one and y's three with x's
+// normal one; or one way only, which would drop the partner's displacement u_y from the map),
+// and with no pairs. Flops depend on the pattern only, and rotating a vertex's
+// translations leaves the stiffness's block pattern as it is, so this measures that lever before
+// building it. `build/bin/pair_pattern_flops MESH [max_pinch_width]` (a mesh file in metres,
+// e.g. written by thinwall.Mesh.save from thinwall.shapes.bottle_with_vertices).
+#include <cstdio>
+#include <cstdlib>
+#include <algorithm>
+
+#include "fem/model.hpp"
+#include "mesh/build.hpp"
+
+namespace {
+
+using Pattern = std::vector<std::pair<int32_t, int32_t>>;
+
+// Entries (i, j) of every paired vertex x with partner y: rows of x by the given columns of y.
+Pattern pair_pattern(const tw::fem::Model& m, bool normal_basis, bool both_ways) {
+  Pattern out;
+  auto add = [&](int32_t a, int32_t b, int columns) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < columns; ++c) {
+        const int32_t i = m.dof_start[a] + r, j = m.dof_start[b] + c;
+        out.emplace_back(std::max(i, j), std::min(i, j));
+      }
+  };
+  for (int32_t x = 0; x < static_cast<int32_t>(m.partner.size()); ++x) {
+    const int32_t y = m.partner[x];
+    if (y < 0 || y == x || m.dof_start[x] < 0 || m.dof_start[y] < 0) continue;
+    add(x, y, normal_basis ? 1 : 3);
+    if (normal_basis && both_ways) add(y, x, 1);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s MESH [max_pinch_width]\n", argv[0]);
+    return 2;
+  }
+  tw::Vertices vertices;
+  tw::Faces faces;
+  tw::read_mesh_file(argv[1], 1.0, vertices, faces);
+  tw_mesh_options mesh_options;
+  tw_mesh_options_default(&mesh_options);
+  const tw::MeshPtr mesh = tw::build_mesh(vertices, faces, mesh_options, argv[1]);
+  tw_model_options o;
+  tw_model_options_default(&o);
+  if (argc > 2) o.antipodes.max_pinch_width = std::atof(argv[2]);
+  const tw::fem::ModelPtr model = tw::fem::build_model(mesh, o, nullptr, nullptr);
+  const tw::fem::LowerCsc k = tw::fem::assemble_stiffness(
+      mesh->vertices, mesh->faces, model->thickness, {model->material.youngs_modulus, model->material.poisson_ratio},
+      tw::fem::model_dofs(*model), 0.0, 0);
+  std::printf("%d vertices, %d equations, max_pinch_width %g m\n| pattern | entries | nnz(L) | factor flops | "
+              "inversion flops |\n|---|---:|---:|---:|---:|\n",
+              mesh->vertex_count(), k.n, o.antipodes.max_pinch_width);
+  const char* names[] = {"3x3 pair blocks (now)", "normal basis (x all with y normal, y all with x normal)",
+                         "normal basis, one way (x all with y normal: no u_y)", "no pairs"};
+  for (int variant = 0; variant < 4; ++variant) {
+    const Pattern extra = variant == 3 ? Pattern{} : pair_pattern(*model, variant > 0, variant == 1);
+    const tw::fem::SparseCholesky factor(k, extra, 0);
+    std::printf("| %s | %zu | %.1fM | %.3g | %.3g |\n", names[variant], extra.size(),
+                factor.factor_nonzeros() / 1e6, factor.factor_flops(), factor.inversion_flops());
+  }
+  return 0;
+}
