@@ -205,7 +205,7 @@ def test_summary_counts_flags(smap):
     json.dumps(summary)
 
 
-def test_max_pinch_width_changes_only_the_pinches_wider_than_it():
+def test_max_pinch_width_changes_only_the_pinches_wider_than_it(tmp_path):
     """A tall bottle (0.4 m: its cap and shoulder pair through the body farther than 0.15 m): with
     max_pinch_width 0.15 m each such vertex gets the horizontal partner (within 0.15 m) or none
     (SINGLE); every other vertex keeps its partner, and its map values equal the unlimited map's
@@ -237,6 +237,8 @@ def test_max_pinch_width_changes_only_the_pinches_wider_than_it():
     assert np.abs(b.displacement[same] - a.displacement[same]).max() <= 1e-10 * scale
     assert np.abs(b.partner_displacement[same] - a.partner_displacement[same]).max() <= 1e-10 * scale
     assert b.provenance["antipodes"]["max_pinch_width"] == 0.15
+    b.save(tmp_path / "limited.twmap")
+    assert StiffnessMap.load(tmp_path / "limited.twmap").provenance["antipodes"]["max_pinch_width"] == 0.15
     assert a.provenance["antipodes"]["max_pinch_width"] is None, "no limit is recorded as null"
     assert ((b.flags & PAIRED) != 0).sum() < ((a.flags & PAIRED) != 0).sum()
 
