@@ -43,6 +43,11 @@ from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
 
+# solid walls and mid-surfaces (issue 15)
+from .walls import MidSurface, Walls  # noqa: E402
+
+__all__ += ["Walls", "MidSurface"]
+
 # system information (issue 9)
 from .system import blas_info, warn_if_generic_blas  # noqa: E402
 
