@@ -77,27 +77,28 @@ class MidSurface:
     mid-surface ``triangle``, ``barycentric`` coordinates, ``point`` and final ``wall_class``."""
 
     def __init__(self, mesh, **settings):
-        from .mesh import Mesh, _Handle, _address, _view
+        from ._handle import Handle, address, view
+        from .mesh import Mesh
         o = wall_options(**settings)
         out = c_void_p()
         lib.tw_mesh_midsurface(mesh.handle, byref(o), byref(out))
-        self._handle = _Handle(out, lib.tw_midsurface_release)
+        self._handle = Handle(out, lib.tw_midsurface_release)
         borrowed = c_void_p()
         lib.tw_midsurface_mesh(self._handle.pointer, byref(borrowed))
         self.mesh = Mesh._from_handle(borrowed, owned=False, owner=self._handle,
                                       source=f"{mesh._source} (mid-surface)")
         thickness = _abi.c_double_p()
         lib.tw_midsurface_thickness(self._handle.pointer, byref(thickness))
-        self.thickness = _view(_address(thickness), (self.mesh.vertex_count,), np.float64, self._handle)
+        self.thickness = view(address(thickness), (self.mesh.vertex_count,), np.float64, self._handle)
         triangle, wall_class = _abi.c_int32_p(), _abi.c_int32_p()
         barycentric, point = _abi.c_double_p(), _abi.c_double_p()
         lib.tw_midsurface_map(self._handle.pointer, byref(triangle), byref(barycentric), byref(point),
                               byref(wall_class))
         nv = mesh.vertex_count
-        self.triangle = _view(_address(triangle), (nv,), np.int32, self._handle)
-        self.barycentric = _view(_address(barycentric), (nv, 3), np.float64, self._handle)
-        self.point = _view(_address(point), (nv, 3), np.float64, self._handle)
-        self.wall_class = _view(_address(wall_class), (nv,), np.int32, self._handle)
+        self.triangle = view(address(triangle), (nv,), np.int32, self._handle)
+        self.barycentric = view(address(barycentric), (nv, 3), np.float64, self._handle)
+        self.point = view(address(point), (nv, 3), np.float64, self._handle)
+        self.wall_class = view(address(wall_class), (nv,), np.int32, self._handle)
 
     def __repr__(self):
         return (f"MidSurface({self.mesh.vertex_count} vertices, measured wall "

@@ -165,3 +165,16 @@ def test_planner_warns_when_the_gripper_opens_wider_than_the_maps_max_pinch_widt
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert thinwall.plan(default, g, top=2, max_pairs=50).provenance["warnings"] == []
+
+
+def test_plan_reports_progress_and_a_true_return_cancels():
+    from thinwall import shapes
+    mesh, thickness = shapes.cylinder(resolution=32)
+    smap = thinwall.Model(mesh, thickness=thickness).stiffness_map(force=10.0)
+    g = thinwall.Gripper.from_urdf(ROOT / "grippers" / "parallel_pad" / "parallel_pad.urdf")
+    seen = []
+    thinwall.plan(smap, g, top=3, max_pairs=40, progress=lambda f, stage: seen.append((f, stage)) and False)
+    assert seen and seen[0][0] == 0.0 and seen[-1][0] == 1.0
+    assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:]))
+    with pytest.raises(thinwall.CancelledError):
+        thinwall.plan(smap, g, top=3, max_pairs=40, progress=lambda f, stage: True)

@@ -151,3 +151,13 @@ def test_a_second_model_of_the_same_pattern_reuses_the_analysis_and_gives_the_fr
     assert np.array_equal(reused.antipode, fresh.antipode)
     assert np.abs(reused.stiffness[free] / fresh.stiffness[free] - 1).max() <= 1e-12
     assert np.abs(reused.compliance - fresh.compliance).max() <= 1e-12 * np.abs(fresh.compliance).max()
+
+
+def test_material_none_with_E_is_a_custom_material(cylinder):
+    mesh, thickness = cylinder
+    m = thinwall.Model(mesh, material=None, thickness=thickness, E="2GPa", nu=0.3)
+    assert m.material == "custom"
+    assert m.info["youngs_modulus"] == pytest.approx(2e9)
+    assert m.info["poisson_ratio"] == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="custom material"):
+        thinwall.Model(mesh, material=None, thickness=thickness)

@@ -6,7 +6,7 @@
 #include <chrono>
 #include <string>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw::fem {
 
