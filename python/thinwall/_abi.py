@@ -49,7 +49,8 @@ class MeshReport(ctypes.Structure):
 
 class AntipodeOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("pinch", c_int), ("up", c_double * 3),
-                ("min_distance", c_double), ("max_angle_deg", c_double)]
+                ("min_distance", c_double), ("max_angle_deg", c_double),
+                ("max_pinch_width", c_double)]
 
 
 class WallOptions(ctypes.Structure):
@@ -82,7 +83,20 @@ class ModelInfo(ctypes.Structure):
                 ("youngs_modulus", c_double), ("poisson_ratio", c_double),
                 ("min_thickness", c_double), ("max_thickness", c_double),
                 ("surface", c_int32), ("inner_vertices", c_int32), ("wall_median", c_double),
-                ("wall_share", c_double), ("self_pinch_share", c_double)]
+                ("wall_share", c_double), ("self_pinch_share", c_double),
+                ("factor_flops", c_double), ("inversion_flops", c_double),
+                ("paired_vertices", c_int32), ("reused_analysis", c_int32)]
+
+
+class BlasInfo(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("library", c_char * 256), ("config", c_char * 128),
+                ("core", c_char * 32), ("recommended_core", c_char * 32), ("generic", c_int),
+                ("threads", c_int), ("dgemm_gflops", c_double)]
+
+
+class ReferenceFactorization(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("analyse_seconds", c_double),
+                ("factor_seconds", c_double), ("nnz_factor", c_int64), ("flops", c_double)]
 
 
 class StiffnessOptions(ctypes.Structure):
@@ -312,6 +326,9 @@ _FUNCTIONS = [
                           c_double_p], _STATUS),
     ("tw_model_contact_deformation", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p,
                                       c_double_p], _STATUS),
+    # ---- BLAS kernel (issue 9)
+    ("tw_blas_get_info", [c_double, POINTER(BlasInfo)], _STATUS),
+    ("tw_model_time_reference", [c_void_p, POINTER(ReferenceFactorization)], _STATUS),
 ]
 
 

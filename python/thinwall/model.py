@@ -54,7 +54,9 @@ class Model(OnMesh):
     override the material preset (material=None with E: a custom material); fixture 'base' clamps the vertices within base_tolerance
     (default 1e-3 of the height) of the lowest point along ``up``, 'free' removes rigid-body
     modes by inertia relief; pinch ('auto', 'normal', 'horizontal') chooses how each vertex's
-    load partner is found; progress: True for a bar on stderr, or ``f(fraction, stage)``.
+    load partner is found; max_pinch_width (metres or '150mm', default 0.15; math.inf for no
+    limit): a partner farther than that is not a pinch (the horizontal rule is tried, else the
+    vertex is single); progress: True for a bar on stderr, or ``f(fraction, stage)``.
 
     surface ('auto', 'as_is', 'midsurface'; docs/model.md): a solid-walled mesh (a scanned cup:
     two faces 2 mm apart) is modelled on the mid-surface of its wall under 'auto'; the stiffness
@@ -66,7 +68,7 @@ class Model(OnMesh):
 
     def __init__(self, mesh, material="pet", thickness=3.5e-4, E=None, nu=None, fixture="base",
                  up=(0.0, 0.0, 1.0), pinch="auto", base_tolerance=None, progress=False, threads=0,
-                 surface="auto", walls=None):
+                 max_pinch_width=0.15, surface="auto", walls=None):
         if not isinstance(mesh, Mesh):
             raise TypeError(f"mesh must be a thinwall.Mesh, got {type(mesh).__name__}")
         o = _abi.options(_abi.ModelOptions, lib.tw_model_options_default)
@@ -104,6 +106,7 @@ class Model(OnMesh):
             raise ValueError(f"pinch must be one of {', '.join(PINCH)}, got {pinch!r}")
         o.antipodes.pinch = PINCH[pinch]
         o.antipodes.up = (c_double * 3)(*up)
+        o.antipodes.max_pinch_width = _quantity(max_pinch_width, "length", "max_pinch_width")
         if base_tolerance is not None:
             o.base_tolerance = _quantity(base_tolerance, "length", "base_tolerance")
         o.threads = int(threads)
@@ -139,6 +142,13 @@ class Model(OnMesh):
         out = {name: getattr(info, name) for name in _INFO_FIELDS}
         out["surface"] = _SURFACE_NAMES.get(out["surface"], "as_is")
         return out
+
+    def time_reference(self) -> dict:
+        """The benchmark unit: one CHOLMOD analyse + factor of this model's stiffness without the
+        pinch pairs, timed now (analyse_seconds, factor_seconds, nnz_factor, flops)."""
+        out = _abi.out_struct(_abi.ReferenceFactorization)
+        lib.tw_model_time_reference(self._handle.pointer, byref(out))
+        return {name: getattr(out, name) for name, _ in out._fields_ if name != "struct_size"}
 
     def _ids(self, ids) -> np.ndarray:
         ids = np.ascontiguousarray(np.atleast_1d(ids))

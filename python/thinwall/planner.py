@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from ctypes import byref, c_void_p
 
 from . import _abi
@@ -53,4 +54,7 @@ def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=No
     out = c_void_p()
     with Progress(progress) as callback:
         lib.tw_plan(map_handle(smap), gripper.handle, byref(struct), callback.fn, None, byref(out))
-    return grasps_from_set(out)
+    grasps = grasps_from_set(out)
+    for message in grasps.provenance.get("warnings", []):
+        warnings.warn(f"thinwall.plan: {message}", RuntimeWarning, stacklevel=2)
+    return grasps

@@ -4,6 +4,7 @@
 #include "capi/gripper_handles.hpp"
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/option_checks.hpp"
 #include "grasp/ferrari_canny.hpp"
 #include "grasp/hand_planner.hpp"
 

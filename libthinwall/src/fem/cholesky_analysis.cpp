@@ -4,6 +4,7 @@
 #include "fem/cholesky_impl.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <queue>
 #include <string>
@@ -41,9 +42,55 @@ void check_lower(const LowerCsc& a) {
   }
 }
 
+// The symbolic analysis of one pattern (the METIS ordering and CHOLMOD's symbolic supernodal
+// factor), shared by every factorization of that pattern while one of them lives: a second
+// model of the same mesh and pattern (another material or thickness) skips ordering and analysis.
+struct SymbolicAnalysis {
+  std::array<uint64_t, 2> key{};  // two independent 64-bit hashes of the pattern
+  cholmod_common common;
+  cholmod_factor* symbolic = nullptr;
+  SymbolicAnalysis() { start_common(common); }
+  ~SymbolicAnalysis() {
+    cholmod_l_free_factor(&symbolic, &common);
+    cholmod_l_finish(&common);
+  }
+};
+
 }  // namespace cholesky_detail
 
 namespace {
+using cholesky_detail::SymbolicAnalysis;
+
+// Hashes of a pattern (n, column pointers, row indices): FNV-1a and a multiply-xorshift mix.
+std::array<uint64_t, 2> pattern_key(int64_t n, const std::vector<int64_t>& colptr, const std::vector<int64_t>& rowind) {
+  std::array<uint64_t, 2> h{1469598103934665603ull, static_cast<uint64_t>(n) * 0x9e3779b97f4a7c15ull};
+  auto add = [&](uint64_t v) {
+    h[0] = (h[0] ^ v) * 1099511628211ull;
+    h[1] = (h[1] ^ (v + 0x9e3779b97f4a7c15ull + (h[1] << 6) + (h[1] >> 2))) * 0xbf58476d1ce4e5b9ull;
+  };
+  for (int64_t v : colptr) add(static_cast<uint64_t>(v));
+  for (int64_t v : rowind) add(static_cast<uint64_t>(v));
+  return h;
+}
+
+// The live analyses, looked up by pattern key.
+std::mutex analyses_mutex;
+std::vector<std::weak_ptr<SymbolicAnalysis>> live_analyses;
+
+std::shared_ptr<SymbolicAnalysis> find_analysis(const std::array<uint64_t, 2>& key) {
+  std::lock_guard<std::mutex> lock(analyses_mutex);
+  live_analyses.erase(std::remove_if(live_analyses.begin(), live_analyses.end(),
+                                     [](const std::weak_ptr<SymbolicAnalysis>& a) { return a.expired(); }),
+                      live_analyses.end());
+  for (const auto& weak : live_analyses)
+    if (auto analysis = weak.lock(); analysis && analysis->key == key) return analysis;
+  return nullptr;
+}
+
+void remember_analysis(const std::shared_ptr<SymbolicAnalysis>& analysis) {
+  std::lock_guard<std::mutex> lock(analyses_mutex);
+  live_analyses.push_back(analysis);
+}
 
 // Adds the structural zeros of extra to the lower triangle a (both sorted per column).
 void merge_pattern(const LowerCsc& a, const std::vector<std::pair<int32_t, int32_t>>& extra,
@@ -184,12 +231,26 @@ void SparseCholesky::Impl::analyse(const LowerCsc& a, const std::vector<std::pai
   cholmod_sparse matrix = lower_view(a.n, rowind.size(), colptr.data(), rowind.data(), values.data());
 
   auto start = Clock::now();
-  std::vector<int64_t> order = supervariable_order(colptr, rowind, a.n, m.common);
-  if (!order.empty()) {
-    m.common.method[0].ordering = CHOLMOD_GIVEN;
-    m.factor = cholmod_l_analyze_p(&matrix, order.data(), nullptr, 0, &m.common);
+  const std::array<uint64_t, 2> key = pattern_key(a.n, colptr, rowind);
+  m.analysis = find_analysis(key);
+  m.reused_analysis = m.analysis != nullptr;
+  if (m.reused_analysis) {
+    m.factor = cholmod_l_copy_factor(m.analysis->symbolic, &m.common);
   } else {
-    m.factor = cholmod_l_analyze(&matrix, &m.common);
+    std::vector<int64_t> order = supervariable_order(colptr, rowind, a.n, m.common);
+    if (!order.empty()) {
+      m.common.method[0].ordering = CHOLMOD_GIVEN;
+      m.factor = cholmod_l_analyze_p(&matrix, order.data(), nullptr, 0, &m.common);
+    } else {
+      m.factor = cholmod_l_analyze(&matrix, &m.common);
+    }
+    if (m.factor) {
+      m.analysis = std::make_shared<SymbolicAnalysis>();
+      m.analysis->key = key;
+      m.analysis->symbolic = cholmod_l_copy_factor(m.factor, &m.analysis->common);
+      if (!m.analysis->symbolic) throw_cholmod(m.analysis->common, "copy of the symbolic analysis");
+      remember_analysis(m.analysis);
+    }
   }
   if (!m.factor) throw_cholmod(m.common, "symbolic analysis");
   m.symbolic_seconds = seconds_since(start);
@@ -233,7 +294,12 @@ int64_t SparseCholesky::factor_nonzeros() const {
   return total;
 }
 
+double SparseCholesky::factor_flops() const { return impl_->split_tree(1, cholesky_detail::factor_step_flops).total; }
+double SparseCholesky::inversion_flops() const {
+  return impl_->split_tree(1, cholesky_detail::inversion_step_flops).total;
+}
 double SparseCholesky::symbolic_seconds() const { return impl_->symbolic_seconds; }
+bool SparseCholesky::reused_analysis() const { return impl_->reused_analysis; }
 double SparseCholesky::numeric_seconds() const { return impl_->numeric_seconds; }
 
 int64_t SparseCholesky::Impl::locate(int32_t i, int32_t j) const {

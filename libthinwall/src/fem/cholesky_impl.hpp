@@ -91,6 +91,20 @@ struct SupernodeTree {
 // Checks the shape, order and finiteness of a lower-triangle CSC matrix.
 void check_lower(const LowerCsc& a);
 
+// Flops of one supernode's factorization step (nc columns, r rows below its diagonal block):
+// potrf, the solve for L_RJ, the update L_RJ L_RJ^T (lower half).
+inline double factor_step_flops(double nc, double r) { return nc * nc * nc / 3 + r * nc * nc + r * r * nc + 1; }
+
+// Flops of one supernode's selected-inversion step: trtri + lauum, trmm, symm, the lower half
+// of Y^T Z_RJ, and the gather of Z_RR.
+inline double inversion_step_flops(double nc, double r) {
+  return 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1;
+}
+
+// The symbolic analysis of one pattern, shared by every live factorization of it
+// (cholesky_analysis.cpp).
+struct SymbolicAnalysis;
+
 }  // namespace cholesky_detail
 
 struct SparseCholesky::Impl {
@@ -98,6 +112,8 @@ struct SparseCholesky::Impl {
   cholmod_factor* factor = nullptr;
   int32_t n = 0;
   double symbolic_seconds = 0, numeric_seconds = 0;
+  std::shared_ptr<cholesky_detail::SymbolicAnalysis> analysis;  // this pattern's, shared with other factors of it
+  bool reused_analysis = false;
   std::vector<int64_t> inverse_perm;  // original equation -> position in elimination order
   std::vector<int64_t> super_of;      // position in elimination order -> supernode
   std::vector<int64_t> pattern_colptr;  // the pattern of A the analysis was made for (refactor

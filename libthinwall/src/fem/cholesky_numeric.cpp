@@ -114,8 +114,7 @@ void SparseCholesky::Impl::factorize(const LowerCsc& a, int threads) {
         [] {});
   }
 
-  const SupernodeTree tree =
-      split_tree(threads, [](double nc, double r) { return nc * nc * nc / 3 + r * nc * nc + r * r * nc + 1; });
+  const SupernodeTree tree = split_tree(threads, cholesky_detail::factor_step_flops);
   std::vector<char> shared(ns, 0);  // top supernodes: updated by several threads
   for (int64_t sn : tree.top) shared[sn] = 1;
   std::vector<std::mutex> locks(ns);

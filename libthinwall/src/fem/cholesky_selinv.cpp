@@ -93,9 +93,7 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
 void SparseCholesky::Impl::selected_inverse(int threads, const FractionProgress& progress,
                                             const std::function<void(int64_t, const double*)>& take) const {
   const int64_t ns = nsuper();
-  const SupernodeTree tree = split_tree(threads, [](double nc, double r) {
-    return 2 * nc * nc * nc / 3 + 2 * r * nc * nc + 2 * r * r * nc + r * r + 1;
-  });
+  const SupernodeTree tree = split_tree(threads, cholesky_detail::inversion_step_flops);
   const std::vector<int64_t>&parent = tree.parent, &first = tree.first, &top = tree.top, &subtrees = tree.subtrees;
   const std::vector<double>& work = tree.work;
   const double total = tree.total;

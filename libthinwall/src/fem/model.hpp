@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Dense>
 
+#include "fem/assembly.hpp"
 #include "fem/cholesky.hpp"
 #include "mesh/mesh.hpp"
 
@@ -78,6 +79,10 @@ struct Model {
 };
 
 using ModelPtr = std::shared_ptr<const Model>;
+
+// The model's equation numbering: clamped vertices eliminated, the free fixture's 3-2-1 support
+// translations pinned (model.clamped and model.rigid->support set).
+DofNumbering model_dofs(const Model& model);
 
 // Assembles the DKT + membrane-with-drilling shell model, finds antipodes (or takes the given load
 // pairs into the factor's pattern instead, leaving partner at -1), factors once.

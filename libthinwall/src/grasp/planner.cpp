@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <mutex>
 
-
 #include "base/error.hpp"
 #include "base/json.hpp"
 #include "base/parallel.hpp"
@@ -25,10 +24,32 @@ using gripper::Pose;
 // Largest offset (m) of a partner vertex from the normals' line for the mean-normal closing axis.
 constexpr double kObliquePartner = 0.003;
 
+// Why the plan may miss grasps the gripper could make: a map whose model left pinches wider than
+// its max_pinch_width unpaired, planned with a gripper that opens wider (JSON array of messages).
+json::Json pinch_width_warnings(const fem::StiffnessMap& map, const gripper::Gripper& gripper) {
+  json::Json warnings = json::Json::array();
+  json::Json provenance;
+  try {
+    provenance = json::parse(map.provenance_json, "stiffness map provenance");
+  } catch (const Error&) {
+    return warnings;  // a map without readable provenance gives no hint
+  }
+  const json::Json* antipodes = json::find(provenance, "antipodes");
+  const json::Json* width = antipodes ? json::find(*antipodes, "max_pinch_width") : nullptr;
+  if (!width || !width->is_number() || !(gripper.width_max > width->get<double>())) return warnings;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the gripper opens to %.4g m, wider than the map's max_pinch_width %.4g m: vertices whose pinch is "
+                "wider than %.4g m are not paired in the map (rebuild the model with max_pinch_width >= %.4g m)",
+                gripper.width_max, width->get<double>(), width->get<double>(), gripper.width_max);
+  warnings.push_back(text);
+  return warnings;
+}
+
 // The plan's provenance: inputs, options and counts, with the point-contact ranking's inside.
 json::Json provenance(const Mesh& mesh, const gripper::Gripper& gripper, const plugin::ContactModel& contact,
                       const std::string& contact_config, const tw_plan_options& o, double step, const PlanStats& stats,
-                      size_t kept, const std::string& point_contacts) {
+                      size_t kept, const json::Json& warnings, const std::string& point_contacts) {
   const json::Json config = gripper.config_path.empty() ? json::Json() : json::Json(gripper.config_path);
   return {{"planner", "gripper"}, {"library_version", tw_version_string()}, {"mesh_hash", mesh.hash},
           {"gripper", {{"name", gripper.model->name}, {"urdf", gripper.model->source}, {"config", config},
@@ -42,7 +63,7 @@ json::Json provenance(const Mesh& mesh, const gripper::Gripper& gripper, const p
           {"rejected_pregrasp", stats.rejected_pregrasp}, {"rejected_ground", stats.rejected_ground},
           {"ground", bool(o.ground)}, {"rejected_closed", stats.rejected_closed},
           {"rejected_approach", stats.rejected_approach}, {"collision_free", stats.collision_free},
-          {"collision_seconds", stats.collision_seconds}, {"kept", kept},
+          {"collision_seconds", stats.collision_seconds}, {"kept", kept}, {"warnings", warnings},
           {"point_contacts", json::parse(point_contacts, "point-contact provenance")}};
 }
 
@@ -351,7 +372,7 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   GraspSet set;
   for (size_t k : kept) set.grasps.push_back(evaluated[k]);
   set.provenance_json = json::dump(provenance(mesh, gripper, contact, contact_config, o, step, stats, set.grasps.size(),
-                                               pairs.provenance_json));
+                                               pinch_width_warnings(map, gripper), pairs.provenance_json));
   if (stats_out) *stats_out = stats;
   report_progress(progress, user, 1.0, "done");
   return set;

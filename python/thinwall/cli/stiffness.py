@@ -28,6 +28,9 @@ def register(subparsers) -> None:
                         help="clamp the base (default) or leave the object free")
     parser.add_argument("--pinch", choices=("auto", "normal", "horizontal"), default="auto",
                         help="how each vertex's load partner is found (default auto)")
+    parser.add_argument("--max-pinch-width", default="150mm", metavar="LENGTH",
+                        help="widest pinch paired (default 150mm; 'inf' for no limit): a partner "
+                             "farther away is replaced by the horizontal one, else none")
     parser.add_argument("--surface", choices=("auto", "as_is", "midsurface"), default="auto",
                         help="surface the shell lives on (default auto: the mid-surface of a "
                              "solid wall, e.g. a scanned cup; docs/model.md)")
@@ -43,6 +46,16 @@ def register(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
+def _max_pinch_width(text: str) -> float:
+    """--max-pinch-width in metres: a length with its unit, or inf."""
+    if text.strip().lower() in ("inf", "infinity", "none"):
+        return math.inf
+    width = parse_quantity(text, "length")
+    if not width > 0:
+        raise ValueError(f"--max-pinch-width must be positive, got {text}")
+    return width
+
+
 def run(args) -> int:
     from ..model import Model
     from ..stiffness_map import StiffnessMap
@@ -53,7 +66,7 @@ def run(args) -> int:
         parse_quantity(args.thickness, "length") if args.thickness else None)
     model = Model(mesh, material=args.material, thickness=thickness, E=args.E, nu=args.nu,
                   fixture=args.fixture, pinch=args.pinch, progress=not args.quiet,
-                  surface=args.surface)
+                  max_pinch_width=_max_pinch_width(args.max_pinch_width), surface=args.surface)
     model_seconds = time.perf_counter() - clock
     smap = StiffnessMap.compute(model, force=parse_quantity(args.force, "force"),
                                 progress=not args.quiet, method=args.method)
