@@ -85,7 +85,7 @@ typedef struct tw_mesh_options {
   double max_extent;          /* metres; 3.0 */
   int remesh;                 /* isotropic remeshing after cleaning; 0 */
   double target_edge;         /* metres; 0 = bounding-box diagonal / 60 */
-  int remesh_iterations;      /* 5 */
+  int remesh_iterations;      /* 5; 1..100 (others are refused) */
   double feature_angle_deg;   /* dihedral angle above which an edge is a protected feature; 60 */
 } tw_mesh_options;
 
@@ -205,7 +205,7 @@ typedef struct tw_model_options {
   size_t struct_size;
   const char* material;          /* preset name (case-insensitive) or NULL; "pet" */
   double youngs_modulus;         /* Pa; > 0 overrides the preset */
-  double poisson_ratio;          /* >= 0 overrides the preset when youngs_modulus > 0 too */
+  double poisson_ratio;          /* -1 = the preset's; else in [0, 0.5), only with youngs_modulus > 0 */
   double thickness;              /* metres, used where thickness_field is NULL; 3.5e-4 */
   const double* thickness_field; /* per-vertex thickness (nv values, metres) or NULL */
   int fixture;                   /* tw_fixture; TW_FIXTURE_BASE */
@@ -548,8 +548,8 @@ typedef struct tw_plan_options {
   tw_rank_options rank;     /* scores (force F_G), top N, suppression, force window */
   int32_t approaches;       /* approach directions around each closing axis; 8 */
   double pregrasp_margin;   /* pre-grasp opening = contact width + this, capped at width_max (m); 0.01 */
-  double approach_distance; /* straight approach along the approach axis checked for collision (m); 0.05 */
-  double approach_step;     /* spacing of the checked approach poses (m); 0 = auto (finger size) */
+  double approach_distance; /* straight approach along the approach axis checked for collision (m); 0.05, at most 1 */
+  double approach_step;     /* spacing of the checked approach poses (m); 0 = auto (finger size); at most 1000 steps */
   double contact_clearance; /* the closed gripper opened by twice this must be collision-free (m); 5e-4 */
   uint64_t seed;            /* approach angles are jittered from this seed; 1 */
   const char* contact;      /* contact plugin name or path; NULL = "flat_pad" ("point_tip" for a

@@ -7,6 +7,7 @@
 #include "mesh/build.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"
+#include "mesh/remesh.hpp"
 
 namespace {
 
@@ -33,9 +34,11 @@ void check_mesh_options(const tw_mesh_options& o, const char* function) {
                                                                    " must be >= 0 and below max_extent " +
                                                                    std::to_string(o.max_extent));
   }
-  if (o.remesh && (o.remesh_iterations < 1 || o.remesh_iterations > 100))
+  // Checked whether or not options.remesh is set: tw_mesh_remesh turns remeshing on itself.
+  if (o.remesh_iterations < 1 || o.remesh_iterations > tw::kMaxRemeshIterations)
     throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": options.remesh_iterations " +
-                                                                 std::to_string(o.remesh_iterations) + " must be in 1..100");
+                                                                 std::to_string(o.remesh_iterations) + " must be in 1.." +
+                                                                 std::to_string(tw::kMaxRemeshIterations));
 }
 
 tw_mesh_options mesh_options(const tw_mesh_options* given, const char* function) {
@@ -208,7 +211,7 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
       throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.pinch " + std::to_string(o.pinch) +
                                                " is not a tw_pinch (0 normal, 1 horizontal, 2 auto)");
     for (double u : o.up) require_finite(u, f, "options.up");
-    if (!(o.up[0] * o.up[0] + o.up[1] * o.up[1] + o.up[2] * o.up[2] > 0))
+    if (!(std::hypot(o.up[0], o.up[1], o.up[2]) > 0))
       throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.up is the zero vector");
     require_finite(o.min_distance, f, "options.min_distance");
     if (o.min_distance < 0) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.min_distance must be >= 0");

@@ -135,7 +135,7 @@ TW_API tw_status tw_model_coupling(tw_model model, int32_t k, const int32_t* ids
     const std::vector<int32_t> id = read_ids(m, k, ids, fn);
     std::vector<double> d = read_vectors(k, directions, fn, "directions");
     for (int32_t c = 0; c < k; ++c) {
-      const double length = std::sqrt(d[3 * c] * d[3 * c] + d[3 * c + 1] * d[3 * c + 1] + d[3 * c + 2] * d[3 * c + 2]);
+      const double length = std::hypot(d[3 * c], d[3 * c + 1], d[3 * c + 2]);  // no overflow at 1e200
       if (!(length > 0))
         throw Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": directions[" + std::to_string(c) + "] is zero");
       for (int a = 0; a < 3; ++a) d[3 * c + a] /= length;

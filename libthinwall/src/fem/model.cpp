@@ -72,11 +72,17 @@ Material resolve_material(const tw_model_options& o) {
   if (!std::isfinite(o.youngs_modulus) || o.youngs_modulus < 0)
     throw Error(TW_ERR_INVALID_ARGUMENT, "model: youngs_modulus = " + std::to_string(o.youngs_modulus) +
                                              " must be positive (Pa), or 0 for the preset's value");
+  // poisson_ratio = -1 (the default) alone means "the preset's"; any other value is an override
+  // that must be valid, and that only makes sense together with youngs_modulus.
+  const bool keep_poisson = o.poisson_ratio == -1;
+  if (!keep_poisson && !(o.poisson_ratio >= 0 && o.poisson_ratio < 0.5))
+    throw Error(TW_ERR_INVALID_ARGUMENT, "model: poisson_ratio = " + std::to_string(o.poisson_ratio) +
+                                             " must lie in [0, 0.5) (or be -1 for the preset's value)");
+  if (!keep_poisson && o.youngs_modulus == 0)
+    throw Error(TW_ERR_INVALID_ARGUMENT, "model: poisson_ratio overrides the preset only together with youngs_modulus");
   if (o.youngs_modulus > 0) {
     m.youngs_modulus = o.youngs_modulus;
-    if (std::isnan(o.poisson_ratio))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "model: poisson_ratio is NaN");
-    if (o.poisson_ratio >= 0) m.poisson_ratio = o.poisson_ratio;
+    if (!keep_poisson) m.poisson_ratio = o.poisson_ratio;
     m.name = "custom";
   }
   if (!(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
@@ -268,9 +274,9 @@ ModelPtr build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn pro
     throw Error(TW_ERR_INVALID_ARGUMENT, "model: fixture = " + std::to_string(o.fixture) + " is neither base (0) nor free (1)");
   m.fixture = o.fixture;
   m.up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]);
-  if (!m.up.allFinite() || !(m.up.norm() > 0))
+  if (!m.up.allFinite() || !(m.up.stableNorm() > 0))
     throw Error(TW_ERR_INVALID_ARGUMENT, "model: the up axis must be a finite non-zero vector");
-  m.up.normalize();
+  m.up.stableNormalize();
   if (!std::isfinite(o.base_tolerance) || o.base_tolerance < 0)
     throw Error(TW_ERR_INVALID_ARGUMENT, "model: base_tolerance = " + std::to_string(o.base_tolerance) +
                                              " must be >= 0 (metres; 0 = 1e-3 x extent along up)");

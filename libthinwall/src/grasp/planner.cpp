@@ -257,6 +257,10 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
 
 }  // namespace
 
+// Limits of the approach sweep (documented in docs/grippers.md and thinwall.h).
+constexpr double kMaxApproachDistance = 1.0;
+constexpr double kMaxApproachSteps = 1000;
+
 void validate(const tw_plan_options& o, const char* function) {
   tw_rank_options rank = o.rank;
   rank.max_width = 1;  // replaced by the gripper's range
@@ -272,6 +276,16 @@ void validate(const tw_plan_options& o, const char* function) {
   check(o.pregrasp_margin, "pregrasp_margin", false);
   check(o.approach_distance, "approach_distance", false);
   check(o.approach_step, "approach_step", false);
+  // The sweep along each approach is approach_distance / approach_step collision checks.
+  if (o.approach_distance > kMaxApproachDistance)
+    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_distance = " +
+                                             std::to_string(o.approach_distance) + " m exceeds the limit of " +
+                                             std::to_string(kMaxApproachDistance) + " m");
+  if (o.approach_step > 0 && o.approach_distance / o.approach_step > kMaxApproachSteps)
+    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_step = " +
+                                             std::to_string(o.approach_step) + " m gives more than " +
+                                             std::to_string(kMaxApproachSteps) + " steps over approach_distance " +
+                                             std::to_string(o.approach_distance) + " m");
   check(o.contact_clearance, "contact_clearance", false);
   if (o.max_pairs < 0)
     throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option max_pairs must be >= 0");
@@ -314,7 +328,7 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   if (step == 0) step = std::clamp(0.5 * std::min(gripper.pads[0].height, gripper.pads[1].height), 0.002, 0.01);
   double half_diagonal = 0;
   for (const auto& pad : gripper.pads) half_diagonal = std::max(half_diagonal, 0.5 * std::hypot(pad.width, pad.height));
-  const Eigen::Vector3d up = Eigen::Vector3d(o.rank.scores.up[0], o.rank.scores.up[1], o.rank.scores.up[2]).normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d(o.rank.scores.up[0], o.rank.scores.up[1], o.rank.scores.up[2]).stableNormalized();
   Context c{map, mesh, gripper, collision, *object, contact, index, o, step,
             std::max(o.rank.scores.radius, half_diagonal + 0.002), up,
             o.ground ? (mesh.vertices * up).minCoeff() : -INFINITY};

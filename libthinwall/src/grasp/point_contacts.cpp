@@ -139,7 +139,7 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
                                          "do not match its mesh of " + std::to_string(nv) + " vertices");
   const tw_score_options& so = o.scores;
   const score::SurfaceFeatures features = score::surface_features(mesh, so);
-  const Eigen::Vector3d up = Eigen::Vector3d(so.up[0], so.up[1], so.up[2]).normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d(so.up[0], so.up[1], so.up[2]).stableNormalized();
   double h_min, h_max;
   score::height_range(mesh, up, h_min, h_max);
   // The object's centre line: the up axis through the area-weighted centroid of the vertices.

@@ -14,6 +14,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "base/files.hpp"
 #include "error.hpp"
 #include "mesh/build.hpp"
 
@@ -67,8 +68,10 @@ class CaptureLog : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors = true;
   }
   std::string messages;
+  bool errors = false;
 };
 std::mutex parse_mutex;
 
@@ -183,6 +186,10 @@ class Loader {
 
   Geometry geometry(const urdf::Geometry& g, const urdf::Pose& origin, const std::string& link) {
     Geometry out;
+    const double numbers[] = {origin.position.x, origin.position.y, origin.position.z, origin.rotation.x,
+                              origin.rotation.y, origin.rotation.z, origin.rotation.w};
+    for (double v : numbers)
+      if (!std::isfinite(v)) throw Error(TW_ERR_PARSE, source_ + ": link " + link + ": a geometry origin is not finite");
     out.origin = to_pose(origin);
     auto v = std::make_shared<Vertices>();
     auto f = std::make_shared<Faces>();
@@ -251,6 +258,31 @@ class Loader {
   std::map<std::string, std::pair<std::shared_ptr<const Vertices>, std::shared_ptr<const Faces>>> meshes_;
 };
 
+// Names travel into messages, JSON and Python strings: they must be valid UTF-8.
+void require_utf8(const std::string& text, const char* what, const std::string& source) {
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const size_t extra = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : 4;
+    bool ok = extra < 4 && i + extra < text.size();
+    for (size_t k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (!ok) throw Error(TW_ERR_PARSE, source + ": " + what + " is not valid UTF-8 (at byte " + std::to_string(i) + ")");
+    i += extra + 1;
+  }
+}
+
+// The numbers a joint carries (origin, axis, limits, mimic) must be finite; urdfdom accepts nan and inf.
+void check_joint_numbers(const urdf::Joint& j, const std::string& source) {
+  const auto& o = j.parent_to_joint_origin_transform;
+  const double values[] = {o.position.x, o.position.y, o.position.z, o.rotation.x, o.rotation.y, o.rotation.z,
+                           o.rotation.w, j.axis.x, j.axis.y, j.axis.z};
+  for (double v : values)
+    if (!std::isfinite(v)) throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a non-finite origin or axis");
+  if (j.limits && (std::isnan(j.limits->lower) || std::isnan(j.limits->upper)))
+    throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a NaN limit");
+  if (j.mimic && !(std::isfinite(j.mimic->multiplier) && std::isfinite(j.mimic->offset)))
+    throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a non-finite mimic multiplier or offset");
+}
+
 bool ignored_by_default(const std::string& name, const LoadOptions& options) {
   for (const auto& link : options.keep_links)
     if (link == name) return false;
@@ -268,6 +300,7 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
                     const LoadOptions& options) {
   urdf::ModelInterfaceSharedPtr parsed;
   std::string log;
+  bool logged_errors = false;
   {
     std::lock_guard<std::mutex> lock(parse_mutex);
     CaptureLog capture;
@@ -279,20 +312,26 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
     }
     console_bridge::restorePreviousOutputHandler();
     log = capture.messages;
+    logged_errors = capture.errors;
   }
-  if (!parsed)
+  // urdfdom reports some malformed elements (a collision whose numbers do not parse) only in its
+  // log and drops them: any error it logs refuses the file.
+  if (!parsed || logged_errors)
     throw Error(TW_ERR_PARSE, source + ": not a valid URDF" + (log.empty() ? std::string() : ": " + log));
   if (!parsed->getRoot()) throw Error(TW_ERR_PARSE, source + ": URDF has no root link");
 
   auto model = std::make_shared<Model>();
   model->name = parsed->getName();
+  require_utf8(model->name, "the robot name", source);
   model->source = source;
   Loader loader(base_folder, source, options);
 
   // Links in breadth-first order from the root; each child joint placed after its parent link.
   std::vector<urdf::LinkConstSharedPtr> queue = {parsed->getRoot()};
+  std::map<std::string, std::string> reached_by = {{parsed->getRoot()->name, ""}};  // link -> its parent joint
   for (size_t q = 0; q < queue.size(); ++q) {
     const auto& l = queue[q];
+    require_utf8(l->name, "a link name", source);
     Link link;
     link.name = l->name;
     link.ignored = ignored_by_default(l->name, options);
@@ -307,6 +346,13 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
     for (const auto& j : l->child_joints) {
       Joint joint;
       joint.name = j->name;
+      require_utf8(j->name, "a joint name", source);
+      check_joint_numbers(*j, source);
+      if (auto [earlier, fresh] = reached_by.emplace(j->child_link_name, j->name); !fresh)
+        throw Error(TW_ERR_PARSE, source + ": link " + j->child_link_name + " is reached twice (joint " + j->name +
+                                      (earlier->second.empty() ? " leads back to the root link"
+                                                               : " and joint " + earlier->second) +
+                                      "): a kinematic tree gives each link one parent and has no cycle");
       joint.parent = static_cast<int>(q);
       joint.origin = to_pose(j->parent_to_joint_origin_transform);
       joint.axis = Eigen::Vector3d(j->axis.x, j->axis.y, j->axis.z);
@@ -343,6 +389,11 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
       model->joints.push_back(joint);
     }
   }
+  if (model->links.size() != parsed->links_.size())
+    for (const auto& [name, link] : parsed->links_)
+      if (!reached_by.count(name))
+        throw Error(TW_ERR_PARSE, source + ": link " + name + " is not connected to the root link " +
+                                      parsed->getRoot()->name + " (a cycle, or a second tree)");
   for (size_t i = 0; i < model->links.size(); ++i)
     if (queue[i]->parent_joint) model->links[i].parent_joint = model->joint_index(queue[i]->parent_joint->name);
 
@@ -363,12 +414,9 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
 }
 
 ModelPtr load_urdf(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(TW_ERR_IO, path + ": cannot open the URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = read_regular_file(path, kMaxTextFileBytes);
   const std::string base = fs::path(path).parent_path().string();
-  return parse_urdf(text.str(), base.empty() ? "." : base, path, options);
+  return parse_urdf(text, base.empty() ? "." : base, path, options);
 }
 
 }  // namespace tw::gripper

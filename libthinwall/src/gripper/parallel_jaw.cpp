@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 
+#include "base/files.hpp"
 #include "error.hpp"
 #include "gripper/json.hpp"
 
@@ -137,7 +136,8 @@ Eigen::Vector3d centroid(const std::vector<Triangle>& tris, double* area = nullp
   return total > 0 ? Eigen::Vector3d(sum / total) : sum;
 }
 
-Eigen::Vector3d vector3(const json::Value& v, const std::string& what, const std::string& source) {
+// Three finite numbers from the override file; a direction (not the zero vector) comes back unit.
+Eigen::Vector3d vector3(const json::Value& v, const std::string& what, const std::string& source, bool direction = false) {
   if (v.type != json::Value::Type::Array || v.array.size() != 3)
     throw Error(TW_ERR_PARSE, source + ": " + what + " must be an array of 3 numbers");
   Eigen::Vector3d out;
@@ -145,7 +145,9 @@ Eigen::Vector3d vector3(const json::Value& v, const std::string& what, const std
     if (v.array[k].type != json::Value::Type::Number) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold numbers");
     out[k] = v.array[k].number;
   }
-  return out;
+  if (!out.allFinite()) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold finite numbers");
+  if (direction && !(out.stableNorm() > 1e-12)) throw Error(TW_ERR_PARSE, source + ": " + what + " is the zero vector");
+  return direction ? out.stableNormalized() : out;
 }
 
 double number(const json::Value& v, const std::string& what, const std::string& source) {
@@ -182,11 +184,7 @@ GripperPtr load_gripper(const std::string& urdf_path, const GripperOptions& opti
   json::Value config;
   LoadOptions load = options.load;
   if (!config_path.empty()) {
-    std::ifstream in(config_path, std::ios::binary);
-    if (!in) throw Error(TW_ERR_IO, config_path + ": cannot open the gripper override file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    config = json::parse(ss.str(), config_path);
+    config = json::parse(read_regular_file(config_path, kMaxTextFileBytes), config_path);
     if (!config.is_object()) throw Error(TW_ERR_PARSE, config_path + ": the override file must hold a JSON object");
     static const char* known[] = {"closing_joint", "coupled_joints", "pad_links", "pads", "approach", "ignore_links", "keep_links"};
     for (const auto& [key, value] : config.object)
@@ -324,7 +322,7 @@ GripperPtr load_gripper(const std::string& urdf_path, const GripperOptions& opti
   }
   const Eigen::Vector3d palm = fixed_tris.empty() ? Eigen::Vector3d::Zero() : centroid(fixed_tris);
   if (const auto* v = config.find("approach")) {
-    g->approach = vector3(*v, "approach", src);
+    g->approach = vector3(*v, "approach", src, true);
     g->derivation.axes = override_tag;
   } else {
     g->approach = mean_mid - palm;
@@ -371,13 +369,13 @@ GripperPtr load_gripper(const std::string& urdf_path, const GripperOptions& opti
       for (const char* key : {"centre", "normal", "height_axis", "width", "height"})
         if (!p.find(key)) throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] needs \"" + key + "\"");
       pad.centre = vector3(*p.find("centre"), "pads[].centre", src);
-      pad.normal = vector3(*p.find("normal"), "pads[].normal", src).normalized();
-      Eigen::Vector3d h = vector3(*p.find("height_axis"), "pads[].height_axis", src);
+      pad.normal = vector3(*p.find("normal"), "pads[" + std::to_string(s) + "].normal", src, true);
+      const Eigen::Vector3d h = vector3(*p.find("height_axis"), "pads[" + std::to_string(s) + "].height_axis", src, true);
       pad.height_axis = (h - h.dot(pad.normal) * pad.normal).normalized();
       pad.width_axis = pad.height_axis.cross(pad.normal);
       pad.width = number(*p.find("width"), "pads[].width", src);
       pad.height = number(*p.find("height"), "pads[].height", src);
-      if (!(pad.width >= 0 && pad.height >= 0) || !pad.centre.allFinite() || !pad.height_axis.allFinite())
+      if (!(pad.width >= 0 && pad.height >= 0 && std::isfinite(pad.width + pad.height) && pad.height_axis.allFinite()))
         throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] has a bad size or axis");
     }
     if ((poses_mid[g->pads[0].link] * g->pads[0].centre - mean_mid).dot(a0) >

@@ -1,18 +1,17 @@
 // .twmap read/write (layout in twmap.hpp).
 #include "io/twmap.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "base/files.hpp"
 #include "error.hpp"
 #include "mesh/build.hpp"
 
@@ -105,14 +104,8 @@ std::vector<char> payload_of(const fem::StiffnessMap& map) {
   return w.data();
 }
 
-[[noreturn]] void io_error(const std::string& path, const std::string& what) {
-  throw Error(TW_ERR_IO, path + ": " + what + ": " + std::strerror(errno));
-}
-
-// Writes header and payload to a new file at tmp and flushes it to the disk.
-void write_file(const std::string& tmp, const std::string& path, const std::vector<char>& payload) {
-  std::FILE* f = std::fopen(tmp.c_str(), "wbx");
-  if (!f) io_error(path, "cannot create the temporary file " + tmp);
+// The 32-byte header followed by the payload.
+std::string file_bytes(const std::vector<char>& payload) {
   char header[kHeaderBytes] = {};
   std::memcpy(header, kMagic, 8);
   const uint32_t version = kTwmapVersion, reserved = 0;
@@ -121,13 +114,39 @@ void write_file(const std::string& tmp, const std::string& path, const std::vect
   std::memcpy(header + 12, &reserved, 4);
   std::memcpy(header + 16, &size, 8);
   std::memcpy(header + 24, &checksum, 8);
-  const bool ok = std::fwrite(header, 1, kHeaderBytes, f) == kHeaderBytes &&
-                  std::fwrite(payload.data(), 1, payload.size(), f) == payload.size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
-  const int saved = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    if (!ok) errno = saved;
-    io_error(path, "cannot write the temporary file " + tmp);
+  std::string bytes(header, kHeaderBytes);
+  bytes.append(payload.data(), payload.size());
+  return bytes;
+}
+
+// Every per-vertex entry must be one a computed map can hold; the first that is not is named.
+void validate_arrays(const fem::StiffnessMap& map, const Reader& r) {
+  const int32_t nv = static_cast<int32_t>(map.stiffness.size());
+  auto finite = [](const std::vector<double>& a, size_t start, size_t count) {
+    for (size_t k = start; k < start + count; ++k)
+      if (!std::isfinite(a[k])) return false;
+    return true;
+  };
+  for (int32_t v = 0; v < nv; ++v) {
+    const std::string vertex = "vertex " + std::to_string(v) + ": ";
+    const int32_t flags = map.flags[v], partner = map.partner[v];
+    const double s = map.stiffness[v];
+    if (partner < -1 || partner >= nv) r.fail(vertex + "partner " + std::to_string(partner) + " is out of range");
+    if (partner == v) r.fail(vertex + "is its own partner");
+    if (flags != TW_MAP_PAIRED && flags != TW_MAP_SINGLE && flags != TW_MAP_CLAMPED)
+      r.fail(vertex + "flags " + std::to_string(flags) + " are not exactly one of PAIRED, SINGLE, CLAMPED");
+    if (map.rule[v] < TW_ANTIPODE_NONE || map.rule[v] > TW_ANTIPODE_HORIZONTAL)
+      r.fail(vertex + "unknown antipode rule " + std::to_string(map.rule[v]));
+    if (flags == TW_MAP_CLAMPED) {
+      if (!(std::isinf(s) && s > 0)) r.fail(vertex + "is CLAMPED but its stiffness is " + std::to_string(s) + ", not +inf");
+      continue;
+    }
+    if (!(std::isfinite(s) && s > 0)) r.fail(vertex + "stiffness " + std::to_string(s) + " is not a positive finite number");
+    if ((flags == TW_MAP_PAIRED) != (partner >= 0))
+      r.fail(vertex + (partner >= 0 ? "has a partner but is not flagged PAIRED" : "is PAIRED without a partner"));
+    if (!finite(map.displacement, 3 * size_t(v), 3) || !finite(map.partner_displacement, 3 * size_t(v), 3) ||
+        !finite(map.compliance, 9 * size_t(v), 9))
+      r.fail(vertex + "has a non-finite displacement or compliance");
   }
 }
 
@@ -141,27 +160,29 @@ uint64_t fnv1a64(const void* data, size_t bytes, uint64_t seed) {
 }
 
 void save_twmap(const fem::StiffnessMap& map, const std::string& path) {
-  const std::vector<char> payload = payload_of(map);
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  try {
-    write_file(tmp, path, payload);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw Error(TW_ERR_IO, path + ": cannot rename the temporary file " + tmp + " into place: " + ec.message());
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
+  write_file_atomically(path, file_bytes(payload_of(map)));
 }
 
 fem::StiffnessMapPtr load_twmap(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) io_error(path, "cannot open the stiffness map file");
-  std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) io_error(path, "cannot read the stiffness map file");
+  // The magic is checked on the first bytes before the whole file is read.
+  require_regular_file(path);
+  std::string head(kHeaderBytes, '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(TW_ERR_IO, path + ": cannot open the stiffness map file (" + std::strerror(errno) + ")");
+    in.read(&head[0], kHeaderBytes);
+    head.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (head.size() < 8 || std::memcmp(head.data(), kMagic, 8) != 0)
+    Reader(head.data(), head.size(), path).fail("wrong magic (this is not a thinwall stiffness map)");
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(TW_ERR_IO, path + ": cannot read the file size (" + ec.message() + ")");
+  return parse_twmap(read_regular_file(path, size), path);
+}
 
+fem::StiffnessMapPtr parse_twmap(const std::string& bytes, const std::string& path) {
+  const std::string& file = bytes;
   Reader header(file.data(), file.size(), path);
   if (file.size() < 8 || std::memcmp(file.data(), kMagic, 8) != 0)
     header.fail("wrong magic (this is not a thinwall stiffness map)");
@@ -215,13 +236,9 @@ fem::StiffnessMapPtr load_twmap(const std::string& path) {
   if (!(map->force > 0) || !std::isfinite(map->force)) r.fail("force " + std::to_string(map->force) + " N");
   for (int64_t k = 0; k < faces.size(); ++k)
     if (faces.data()[k] < 0 || faces.data()[k] >= nv) r.fail("face " + std::to_string(k / 3) + " has a vertex out of range");
-  for (int32_t v = 0; v < nv; ++v) {
-    if (map->partner[v] < -1 || map->partner[v] >= nv) r.fail("vertex " + std::to_string(v) + " has a partner out of range");
-    if (map->flags[v] & ~(TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED))
-      r.fail("vertex " + std::to_string(v) + " has unknown flags");
-    if (map->rule[v] < TW_ANTIPODE_NONE || map->rule[v] > TW_ANTIPODE_HORIZONTAL)
-      r.fail("vertex " + std::to_string(v) + " has an unknown antipode rule");
-  }
+  validate_arrays(*map, r);
+  if (!nlohmann::json::accept(map->provenance_json) || !nlohmann::json::parse(map->provenance_json).is_object())
+    r.fail("the provenance is not a JSON object");
 
   tw_mesh_options options;
   tw_mesh_options_default(&options);

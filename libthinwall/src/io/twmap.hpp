@@ -29,8 +29,11 @@ uint64_t fnv1a64(const void* data, size_t bytes, uint64_t seed = 146959810393466
 void save_twmap(const fem::StiffnessMap& map, const std::string& path);
 
 // Reads a .twmap file; the mesh is rebuilt without cleaning so every array matches. Throws
-// TW_ERR_IO (unreadable), TW_ERR_PARSE (wrong magic, newer version, truncated, corrupt, absurd
+// TW_ERR_IO (unreadable, or not a regular file), TW_ERR_PARSE (wrong magic, newer version, truncated, corrupt, absurd
 // content) or TW_ERR_MISMATCH (mesh hash differs from the header), naming the file.
 fem::StiffnessMapPtr load_twmap(const std::string& path);
+
+// The same from the bytes of a file already in memory; path names it in messages.
+fem::StiffnessMapPtr parse_twmap(const std::string& bytes, const std::string& path);
 
 }  // namespace tw::io

@@ -54,6 +54,16 @@ void report_topology(const Faces& faces, int32_t vertex_count, tw_mesh_report& r
   report.watertight = t.watertight ? 1 : 0;
 }
 
+// Total area of the faces (m^2).
+double surface_area(const Vertices& vertices, const Faces& faces) {
+  double area = 0;
+  for (int64_t f = 0; f < faces.rows(); ++f)
+    area += 0.5 * (vertices.row(faces(f, 1)) - vertices.row(faces(f, 0)))
+                      .cross(vertices.row(faces(f, 2)) - vertices.row(faces(f, 0)))
+                      .norm();
+  return area;
+}
+
 // Remeshing to an edge whose expected triangle count would exceed this is refused.
 constexpr double kMaxRemeshFaces = 5e6;
 
@@ -61,11 +71,7 @@ void remesh(Vertices& vertices, Faces& faces, const tw_mesh_options& options, co
             tw_mesh_report& report) {
   const double diagonal = extent_of(vertices).norm();
   const double target = options.target_edge > 0 ? options.target_edge : diagonal / 60;
-  double area = 0;
-  for (int64_t f = 0; f < faces.rows(); ++f)
-    area += 0.5 * (vertices.row(faces(f, 1)) - vertices.row(faces(f, 0)))
-                      .cross(vertices.row(faces(f, 2)) - vertices.row(faces(f, 0)))
-                      .norm();
+  const double area = surface_area(vertices, faces);
   const double expected = area / (std::sqrt(3.0) / 4 * target * target);
   if (expected > kMaxRemeshFaces)
     throw Error(TW_ERR_INVALID_ARGUMENT, source + ": target edge " + num(target) + " m would give about " +
@@ -106,25 +112,36 @@ MeshPtr build_mesh(Vertices vertices, Faces faces, const tw_mesh_options& option
   if (!(diagonal > 0))
     throw Error(TW_ERR_MESH, source + ": all " + std::to_string(vertices.rows()) + " vertices coincide");
 
+  // Every step may leave nothing (all faces degenerate, duplicated, ...): stop at the first
+  // that does, naming it, instead of handing an empty mesh to the next one.
+  auto require_faces_after = [&](const char* step) {
+    if (faces.rows() > 0) return;
+    throw Error(TW_ERR_MESH, source + ": no faces left after " + step + " (" + std::to_string(report.input_faces) +
+                                 " input faces: " + std::to_string(report.degenerate_faces_removed) +
+                                 " degenerate and " + std::to_string(report.duplicate_faces_removed) +
+                                 " duplicate faces removed)");
+  };
   if (options.clean) {
     if (options.weld)
       report.welded_vertices = weld_vertices(
           vertices, faces, options.weld_tolerance > 0 ? options.weld_tolerance : 1e-6 * diagonal);
     if (options.drop_degenerate) report.degenerate_faces_removed = drop_degenerate_faces(vertices, faces);
+    require_faces_after("dropping degenerate faces");
     if (options.drop_duplicate_faces) report.duplicate_faces_removed = drop_duplicate_faces(faces);
+    require_faces_after("dropping duplicate faces");
     const ComponentCount components = split_components(faces, options.keep_largest_component != 0);
     report.components = components.components;
     report.components_removed = components.removed;
     report.faces_in_removed_components = components.faces_removed;
     if (options.orient) report.faces_flipped = orient_faces(vertices, faces);
     remove_unreferenced_vertices(vertices, faces);
-    if (faces.rows() == 0)
-      throw Error(TW_ERR_MESH, source + ": no faces left after cleaning (" +
-                                   std::to_string(report.degenerate_faces_removed) + " degenerate and " +
-                                   std::to_string(report.duplicate_faces_removed) + " duplicate faces removed)");
+    require_faces_after("cleaning");
   } else {
     report.components = split_components(faces, false).components;
   }
+  if (!(surface_area(vertices, faces) > 0))
+    throw Error(TW_ERR_MESH, source + ": every one of the " + std::to_string(faces.rows()) +
+                                 " faces has zero area (collinear or repeated corners)");
 
   const Eigen::Vector3d extent = extent_of(vertices);
   if (options.check_units) check_units(extent, options, source);

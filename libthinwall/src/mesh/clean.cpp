@@ -192,6 +192,7 @@ int32_t drop_degenerate_faces(const Vertices& vertices, Faces& faces) {
 
 int32_t drop_duplicate_faces(Faces& faces) {
   const int64_t nf = faces.rows();
+  if (nf < 2) return 0;  // no face to repeat (and no order[0] to start from)
   std::vector<std::array<int32_t, 3>> sorted(nf);
   for (int64_t f = 0; f < nf; ++f) {
     sorted[f] = {faces(f, 0), faces(f, 1), faces(f, 2)};

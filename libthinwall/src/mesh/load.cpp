@@ -21,6 +21,7 @@
 
 #include <Eigen/Geometry>
 
+#include "base/files.hpp"
 #include "error.hpp"
 #include "mesh/build.hpp"
 
@@ -219,12 +220,36 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
   faces = Eigen::Map<Faces>(triangles.data(), static_cast<int64_t>(triangles.size() / 3), 3);
 }
 
-void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces) {
+// OBJ objects, groups, smoothing groups and materials are blanked out before assimp sees the
+// file: the geometry does not depend on them (indices are global), and assimp builds a mesh of
+// some 36 KB per usemtl/o/g line, which a file of many such lines turns into gigabytes and minutes.
+std::string obj_geometry_only(std::string text) {
+  for (size_t start = 0; start < text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const size_t word = text.find_first_not_of(" \t", start);
+    if (word < end) {
+      const size_t word_end = std::min(end, text.find_first_of(" \t\r", word));
+      const std::string keyword = text.substr(word, word_end - word);
+      if (keyword == "usemtl" || keyword == "mtllib" || keyword == "o" || keyword == "g" || keyword == "s")
+        std::fill(text.begin() + static_cast<std::ptrdiff_t>(start), text.begin() + static_cast<std::ptrdiff_t>(end), ' ');
+    }
+    start = end + 1;
+  }
+  return text;
+}
+
+// Reads path through assimp; memory, when given, is the file's content to read instead (format
+// from the path's extension).
+void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces, const std::string* memory = nullptr) {
   Assimp::Importer importer;
   // Coordinates as the file stores them (as URDF tools read COLLADA), no Y-up rotation.
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   // Polygons become triangles; vertices are neither joined nor dropped here (build_mesh counts that).
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  const aiScene* scene = memory ? importer.ReadFileFromMemory(memory->data(), memory->size(), flags,
+                                                              lower_extension(path).substr(1).c_str())
+                                : importer.ReadFile(path, flags);
   if (!scene) {
     std::string why = importer.GetErrorString();
     parse_error(path, "cannot read the file (" + (why.empty() ? std::string("unknown format") : why) + ")");
@@ -240,7 +265,7 @@ void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces)
                           std::to_string(skipped) + " point or line primitives)");
 }
 
-void write_stl(const Mesh& mesh, std::ofstream& out) {
+void write_stl(const Mesh& mesh, std::ostream& out) {
   char header[80] = "binary STL written by thinwall";
   out.write(header, 80);
   const uint32_t count = static_cast<uint32_t>(mesh.face_count());
@@ -256,7 +281,7 @@ void write_stl(const Mesh& mesh, std::ofstream& out) {
   }
 }
 
-void write_ply(const Mesh& mesh, std::ofstream& out) {
+void write_ply(const Mesh& mesh, std::ostream& out) {
   out << "ply\nformat binary_little_endian 1.0\ncomment written by thinwall\nelement vertex "
       << mesh.vertex_count() << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
       << mesh.face_count() << "\nproperty list uchar int vertex_indices\nend_header\n";
@@ -268,7 +293,7 @@ void write_ply(const Mesh& mesh, std::ofstream& out) {
   }
 }
 
-void write_text(const Mesh& mesh, std::ofstream& out, bool obj) {
+void write_text(const Mesh& mesh, std::ostream& out, bool obj) {
   out.precision(17);
   if (!obj) out << "OFF\n" << mesh.vertex_count() << ' ' << mesh.face_count() << " 0\n";
   else out << "# written by thinwall\n";
@@ -283,21 +308,24 @@ void write_text(const Mesh& mesh, std::ofstream& out, bool obj) {
 }  // namespace
 
 void read_mesh_file(const std::string& path, double scale, Vertices& vertices, Faces& faces) {
-  std::error_code error;
-  const auto status = fs::status(path, error);
-  if (error || !fs::exists(status))
-    throw Error(TW_ERR_IO, path + ": cannot open the file (" + (error ? error.message() : "no such file") + ")");
-  if (fs::is_directory(status)) throw Error(TW_ERR_IO, path + ": is a directory, not a mesh file");
+  require_regular_file(path);
   if (!std::ifstream(path, std::ios::binary))
     throw Error(TW_ERR_IO, path + ": cannot open the file (" + std::strerror(errno) + ")");
+  std::error_code error;
   const uintmax_t size = fs::file_size(path, error);
   if (error) throw Error(TW_ERR_IO, path + ": cannot read the file size (" + error.message() + ")");
   if (size == 0) parse_error(path, "the file is empty");
   const std::string ext = lower_extension(path);
   if (ext == ".stl") check_stl(path, size);
   if (ext == ".ply") check_ply(path, size);
-  if (ext == ".off") read_off(path, vertices, faces);
-  else read_with_assimp(path, vertices, faces);
+  if (ext == ".off") {
+    read_off(path, vertices, faces);
+  } else if (ext == ".obj") {
+    const std::string geometry = obj_geometry_only(read_regular_file(path));
+    read_with_assimp(path, vertices, faces, &geometry);
+  } else {
+    read_with_assimp(path, vertices, faces);
+  }
   check_arrays(vertices, faces, path, TW_ERR_PARSE);
   vertices *= scale;
 }
@@ -307,13 +335,12 @@ void write_mesh_file(const Mesh& mesh, const std::string& path) {
   if (ext != ".stl" && ext != ".ply" && ext != ".obj" && ext != ".off")
     throw Error(TW_ERR_INVALID_ARGUMENT,
                 path + ": cannot write format '" + ext + "' (the extension must be .stl, .ply, .obj or .off)");
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(TW_ERR_IO, path + ": cannot open for writing (" + std::strerror(errno) + ")");
+  require_output_target(path);
+  std::ostringstream out(std::ios::binary);
   if (ext == ".stl") write_stl(mesh, out);
   else if (ext == ".ply") write_ply(mesh, out);
   else write_text(mesh, out, ext == ".obj");
-  out.close();
-  if (!out) throw Error(TW_ERR_IO, path + ": writing failed (" + std::strerror(errno) + ")");
+  write_file_atomically(path, out.str());
 }
 
 }  // namespace tw

@@ -126,7 +126,7 @@ Settings settings_of(const Mesh& mesh, const tw_antipode_options& options) {
   const double diagonal =
       mesh.vertices.rows() ? (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm() : 0.0;
   const double min_distance = options.min_distance > 0 ? options.min_distance : kMinDistanceFraction * diagonal;
-  return {options.pinch, up.normalized(), min_distance, std::cos(options.max_angle_deg * M_PI / 180.0)};
+  return {options.pinch, up.stableNormalized(), min_distance, std::cos(options.max_angle_deg * M_PI / 180.0)};
 }
 
 // Casts from vertex i (ray starting at `start`) along unit direction d: the first hit counts if

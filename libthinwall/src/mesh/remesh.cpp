@@ -58,8 +58,9 @@ void check_input(const Vertices& vertices, const Faces& faces, double target_edg
   if (!(std::isfinite(target_edge) && target_edge > 0))
     throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: target_edge must be a positive finite length in metres, got " +
                                              std::to_string(target_edge));
-  if (iterations < 1)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: iterations must be >= 1, got " + std::to_string(iterations));
+  if (iterations < 1 || iterations > kMaxRemeshIterations)
+    throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: iterations must be in 1.." + std::to_string(kMaxRemeshIterations) +
+                                             ", got " + std::to_string(iterations));
   if (!(std::isfinite(feature_angle_deg) && feature_angle_deg > 0 && feature_angle_deg <= 180))
     throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: feature_angle_deg must lie in (0, 180], got " +
                                              std::to_string(feature_angle_deg));

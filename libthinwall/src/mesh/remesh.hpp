@@ -4,6 +4,9 @@
 
 namespace tw {
 
+// Most remeshing iterations accepted (CGAL converges in a handful; more only costs time).
+constexpr int kMaxRemeshIterations = 100;
+
 // Remeshes in place to edges of about target_edge metres; edges whose dihedral angle exceeds
 // feature_angle_deg and boundary edges are kept as features. Throws tw::Error(TW_ERR_MESH) when
 // the input cannot be remeshed (names the reason).

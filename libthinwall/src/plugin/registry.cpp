@@ -122,26 +122,47 @@ void discover(const std::vector<std::string>& extra,
   }
   for (const auto& folder : search_folders()) add_folder(folder);
   std::set<std::string> seen;
+  std::map<std::string, std::string> provider;  // plugin name -> the file that provides it first
   for (const auto& file : files) {
     std::error_code ec;
     const std::string real = fs::canonical(file, ec).string();
     if (!ec && !seen.insert(real).second) continue;
+    LibraryPtr library;
     try {
-      found(file, load(file), "");
+      library = load(file);
     } catch (const Error& e) {
       found(file, nullptr, e.what());
+      continue;
     }
+    if (auto [first, fresh] = provider.emplace(library->name(), library->path()); !fresh)
+      found(file, nullptr, "plugin " + file + ": shadowed: the name \"" + library->name() + "\" is also declared by " +
+                               first->second + ", listed earlier (a name resolves to the first " + library->name() +
+                               ".so in folder order, else to the first file declaring it)");
+    else
+      found(file, library, "");
   }
 }
 
 LibraryPtr find(const std::string& name_or_path) {
   if (name_or_path.find('/') != std::string::npos) return load(name_or_path);
+  // A file named after the plugin is tried first, folder by folder, so that resolving a name
+  // runs no other library's code; only when none declares the name are all files examined.
+  for (const auto& folder : search_folders()) {
+    const std::string named = folder + "/" + name_or_path + ".so";
+    std::error_code ec;
+    if (!fs::is_regular_file(named, ec)) continue;
+    try {
+      if (LibraryPtr library = load(named); library->name() == name_or_path) return library;
+    } catch (const Error&) {
+      // refused: the full scan below reports nothing either way, and a later folder may hold it
+    }
+  }
   LibraryPtr match;
-  std::string searched;
   discover({}, [&](const std::string&, const LibraryPtr& library, const std::string&) {
     if (!match && library && library->name() == name_or_path) match = library;
   });
   if (!match) {
+    std::string searched;
     for (const auto& folder : search_folders()) searched += (searched.empty() ? "" : ", ") + folder;
     throw Error(TW_ERR_PLUGIN, "no contact plugin named \"" + name_or_path + "\" in " +
                                    (searched.empty() ? std::string("any plugin folder") : searched) +
@@ -152,7 +173,9 @@ LibraryPtr find(const std::string& name_or_path) {
 
 ContactModel::ContactModel(LibraryPtr library, const std::string& config_json) : library_(std::move(library)) {
   char message[512] = "";
-  if (library_->table().create(config_json.c_str(), &state_, message, sizeof message) != 0)
+  const int failed = library_->table().create(config_json.c_str(), &state_, message, sizeof message);
+  message[sizeof message - 1] = '\0';  // a plugin may fill the buffer without a NUL
+  if (failed)
     throw Error(TW_ERR_PLUGIN, "plugin " + library_->name() + " (" + library_->path() +
                                    ") refused its configuration " + config_json + ": " +
                                    (*message ? message : "no reason given"));
@@ -162,20 +185,34 @@ ContactModel::~ContactModel() { library_->table().destroy(state_); }
 
 void ContactModel::patch(const tw_contact_query& query, tw_contact_result& result) const {
   result.message[0] = '\0';
-  auto fail = [&](const std::string& why) {
-    throw Error(TW_ERR_PLUGIN, "plugin " + library_->name() + " (" + library_->path() + "): " + why);
-  };
-  if (library_->table().contact_patch(state_, &query, &result) != 0)
-    fail(std::string("contact_patch failed: ") + (result.message[0] ? result.message : "no reason given"));
+  const int failed = library_->table().contact_patch(state_, &query, &result);
+  result.message[sizeof result.message - 1] = '\0';  // a plugin may fill the buffer without a NUL
+  const std::string problem = failed ? std::string("contact_patch failed: ") +
+                                           (result.message[0] ? result.message : "no reason given")
+                                     : answer_problem(query, result);
+  if (!problem.empty())
+    throw Error(TW_ERR_PLUGIN, "plugin " + library_->name() + " (" + library_->path() + "): " + problem);
+}
+
+std::string answer_problem(const tw_contact_query& query, const tw_contact_result& result) {
   double sum = 0;
   for (int32_t i = 0; i < query.point_count; ++i) {
-    if (!(result.weights[i] >= 0) || !std::isfinite(result.weights[i])) fail("returned a negative or NaN weight");
+    if (!(result.weights[i] >= 0) || !std::isfinite(result.weights[i]))
+      return "returned weight " + std::to_string(result.weights[i]) + " for point " + std::to_string(i) +
+             " (weights must be finite and >= 0)";
     sum += result.weights[i];
   }
-  if (!(std::fabs(sum - 1.0) < 1e-6)) fail("returned weights summing to " + std::to_string(sum) + ", not 1");
-  if (!(result.overlap >= 0 && result.overlap <= 1)) fail("returned an overlap outside [0, 1]");
-  if (!std::isfinite(result.area) || !std::isfinite(result.normal[0] + result.normal[1] + result.normal[2]))
-    fail("returned a non-finite area or normal");
+  if (!(std::fabs(sum - 1.0) < 1e-6)) return "returned weights summing to " + std::to_string(sum) + ", not 1";
+  if (!(result.overlap >= 0 && result.overlap <= 1))
+    return "returned overlap " + std::to_string(result.overlap) + ", outside [0, 1]";
+  if (!(std::isfinite(result.area) && result.area >= 0))
+    return "returned patch area " + std::to_string(result.area) + " (must be finite and >= 0)";
+  const double length = std::sqrt(result.normal[0] * result.normal[0] + result.normal[1] * result.normal[1] +
+                                  result.normal[2] * result.normal[2]);
+  if (!(std::fabs(length - 1) < 1e-3))
+    return "returned a contact normal of length " + std::to_string(length) + " (it must be a unit vector)";
+  if (!std::isfinite(result.point[0] + result.point[1] + result.point[2])) return "returned a non-finite contact point";
+  return "";
 }
 
 }  // namespace tw::plugin

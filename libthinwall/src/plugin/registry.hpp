@@ -36,12 +36,14 @@ LibraryPtr load(const std::string& path);
 std::vector<std::string> search_folders();
 
 // Loads every *.so in the search folders (plus the extra paths, files or folders); calls found
-// with each file and either its library or the refusal message.
+// with each file and either its library or the refusal message (a file declaring a name that an
+// earlier file declared is reported as shadowed, with no library).
 void discover(const std::vector<std::string>& extra,
               const std::function<void(const std::string& path, const LibraryPtr& library,
                                         const std::string& refusal)>& found);
 
-// The plugin called name (first match in discovery order), or the file when name is a path.
+// The file when name_or_path is a path. For a name: the first NAME.so in the search folders
+// whose table declares it (no other library is opened), else the first match in discovery order.
 LibraryPtr find(const std::string& name_or_path);
 
 // A plugin state made from a JSON configuration; evaluates contact patches (thread-safe).
@@ -51,7 +53,7 @@ class ContactModel {
   ~ContactModel();
   ContactModel(const ContactModel&) = delete;
   ContactModel& operator=(const ContactModel&) = delete;
-  // Runs the plugin's contact_patch, checking its result (finite, weights >= 0, overlap in [0, 1]).
+  // Runs the plugin's contact_patch and refuses its answer when answer_problem finds one.
   void patch(const tw_contact_query& query, tw_contact_result& result) const;
   const Library& library() const { return *library_; }
 
@@ -59,5 +61,9 @@ class ContactModel {
   LibraryPtr library_;
   void* state_ = nullptr;
 };
+
+// What is wrong with a plugin's answer to query ("" when nothing): weights finite, >= 0 and
+// summing to 1, overlap in [0, 1], area finite and >= 0, a unit normal, a finite point.
+std::string answer_problem(const tw_contact_query& query, const tw_contact_result& result);
 
 }  // namespace tw::plugin

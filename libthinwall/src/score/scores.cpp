@@ -127,7 +127,7 @@ void validate(const tw_score_options& o, const char* function) {
   positive(o.radius, "radius");
   positive(o.curvature_unit, "curvature_unit");
   const Eigen::Vector3d up(o.up[0], o.up[1], o.up[2]);
-  if (!up.allFinite() || !(up.norm() > 0))
+  if (!up.allFinite() || !(up.stableNorm() > 0))
     throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option up = (" +
                                              std::to_string(o.up[0]) + ", " + std::to_string(o.up[1]) + ", " +
                                              std::to_string(o.up[2]) + ") must be a finite non-zero vector");
@@ -250,7 +250,7 @@ ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, con
     throw Error(TW_ERR_INVALID_ARGUMENT, "score_maps: " + std::to_string(stiffness.size()) +
                                              " stiffness values for a mesh of " + std::to_string(nv) + " vertices");
   const SurfaceFeatures features = surface_features(mesh, o);
-  const Eigen::Vector3d up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]).normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]).stableNormalized();
   double h_min, h_max;
   height_range(mesh, up, h_min, h_max);
   ScoreMaps maps;
