@@ -37,3 +37,8 @@ __all__ += ["StiffnessMap"]
 from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 
 __all__ += ["Gripper", "plan", "plugins", "plugin_folders"]
+
+# the built-in test objects, as the README uses them (thinwall.shapes.bottle())
+from . import shapes  # noqa: E402
+
+__all__ += ["shapes"]

@@ -20,8 +20,63 @@ c_double_p = POINTER(c_double)
 c_int32_p = POINTER(c_int32)
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_double, c_char_p)
 
+# ctypes wraps an out-of-range Python int silently (2**32 + 1 becomes 1 in a c_int32): every
+# integer that crosses into C, as an argument or a struct field, is range-checked here first.
+_INTEGER_TYPES = (c_int, c_int32, c_int64, c_uint32, c_uint64, c_size_t)
 
-class MeshOptions(ctypes.Structure):
+
+def _integer_range(ctype):
+    bits = 8 * ctypes.sizeof(ctype)
+    signed = ctype(-1).value < 0
+    return (-(1 << (bits - 1)), (1 << (bits - 1)) - 1) if signed else (0, (1 << bits) - 1)
+
+
+def check_integer(value, ctype, what):
+    """value as an int that fits ctype, else InvalidArgumentError naming what."""
+    if isinstance(value, ctypes._SimpleCData):
+        value = value.value
+    if isinstance(value, bool) or not isinstance(value, int):
+        try:
+            index = value.__index__()  # numpy integers
+        except (AttributeError, TypeError):
+            raise errors.InvalidArgumentError(f"{what} must be an integer, got {value!r}") from None
+        value = index
+    low, high = _integer_range(ctype)
+    if not low <= value <= high:
+        raise errors.InvalidArgumentError(f"{what} = {value} is outside the range of a C "
+                                          f"{ctype.__name__} ({low}..{high})")
+    return value
+
+
+def _range_checked(function, name, integer_arguments):
+    """function, refusing integer arguments (position -> ctype) their C type cannot hold."""
+    def call(*args):
+        for position, ctype in integer_arguments.items():
+            if position < len(args):
+                check_integer(args[position], ctype, f"{name}: argument {position + 1}")
+        return function(*args)
+    call.__name__ = name
+    call.__wrapped__ = function
+    return call
+
+
+class _Struct(ctypes.Structure):
+    """A structure whose integer fields refuse values their C type cannot hold."""
+
+    def __setattr__(self, name, value):
+        field_type = self._field_types().get(name)
+        if field_type in _INTEGER_TYPES and not isinstance(value, bool):
+            value = check_integer(value, field_type, f"option {name}")
+        super().__setattr__(name, value)
+
+    @classmethod
+    def _field_types(cls):
+        if "_types" not in cls.__dict__:
+            cls._types = dict(cls._fields_)
+        return cls._types
+
+
+class MeshOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("scale", c_double), ("clean", c_int), ("weld", c_int),
                 ("weld_tolerance", c_double), ("drop_degenerate", c_int),
                 ("drop_duplicate_faces", c_int), ("orient", c_int),
@@ -31,13 +86,13 @@ class MeshOptions(ctypes.Structure):
                 ("feature_angle_deg", c_double)]
 
 
-class TriangleQuality(ctypes.Structure):
+class TriangleQuality(_Struct):
     _fields_ = [("min_angle_deg", c_double), ("mean_min_angle_deg", c_double),
                 ("fraction_above_20deg", c_double), ("max_aspect_ratio", c_double),
                 ("mean_aspect_ratio", c_double), ("mean_edge", c_double)]
 
 
-class MeshReport(ctypes.Structure):
+class MeshReport(_Struct):
     _fields_ = [("struct_size", c_size_t)] + [(name, c_int32) for name in (
         "input_vertices", "input_faces", "welded_vertices", "degenerate_faces_removed",
         "duplicate_faces_removed", "faces_flipped", "components", "components_removed",
@@ -47,12 +102,12 @@ class MeshReport(ctypes.Structure):
         ("quality_before", TriangleQuality), ("quality_after", TriangleQuality)]
 
 
-class AntipodeOptions(ctypes.Structure):
+class AntipodeOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("pinch", c_int), ("up", c_double * 3),
                 ("min_distance", c_double), ("max_angle_deg", c_double)]
 
 
-class ModelOptions(ctypes.Structure):
+class ModelOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("material", c_char_p),
                 ("youngs_modulus", c_double), ("poisson_ratio", c_double),
                 ("thickness", c_double), ("thickness_field", c_double_p), ("fixture", c_int),
@@ -60,7 +115,7 @@ class ModelOptions(ctypes.Structure):
                 ("antipodes", AntipodeOptions), ("threads", c_int)]
 
 
-class ModelInfo(ctypes.Structure):
+class ModelInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("vertices", c_int32), ("dofs", c_int32),
                 ("clamped_vertices", c_int32), ("nnz_stiffness", c_int64),
                 ("nnz_factor", c_int64), ("assembly_seconds", c_double),
@@ -69,25 +124,25 @@ class ModelInfo(ctypes.Structure):
                 ("min_thickness", c_double), ("max_thickness", c_double)]
 
 
-class StiffnessOptions(ctypes.Structure):
+class StiffnessOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("force", c_double), ("method", c_int), ("block_size", c_int), ("threads", c_int)]
 
 
 # ---- scores and grasps (issue 4): structs
-class ScoreOptions(ctypes.Structure):
+class ScoreOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("force", c_double), ("w_d", c_double),
                 ("w_n", c_double), ("w_c", c_double), ("w_h", c_double),
                 ("delta_max", c_double), ("radius", c_double), ("up", c_double * 3),
                 ("curvature_unit", c_double), ("neighbourhood", c_int), ("threads", c_int)]
 
 
-class RankOptions(ctypes.Structure):
+class RankOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("scores", ScoreOptions), ("max_width", c_double),
                 ("top", c_int32), ("nms_distance", c_double), ("nms_angle_deg", c_double),
                 ("mass", c_double), ("friction", c_double), ("feasible_only", c_int)]
 
 
-class Grasp(ctypes.Structure):
+class Grasp(_Struct):
     _fields_ = [("struct_size", c_size_t), ("pose", c_double * 16), ("width", c_double),
                 ("contact", c_double * 6), ("normal", c_double * 6), ("centre", c_double * 3),
                 ("axis", c_double * 3), ("S_d", c_double), ("S_n", c_double),
@@ -99,50 +154,50 @@ class Grasp(ctypes.Structure):
 
 
 # ---- gripper, plugins, planner (issue 5): structs
-class GripperOptions(ctypes.Structure):
+class GripperOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("config_path", c_char_p), ("package_path", c_char_p),
                 ("ignore_self_collision", c_int)]
 
 
-class JointInfo(ctypes.Structure):
+class JointInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("name", c_char_p), ("parent", c_char_p),
                 ("child", c_char_p), ("type", c_int32), ("role", c_int32), ("lower", c_double),
                 ("upper", c_double), ("axis", c_double * 3), ("mimic", c_char_p),
                 ("multiplier", c_double), ("offset", c_double)]
 
 
-class PadInfo(ctypes.Structure):
+class PadInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("link", c_char_p), ("centre", c_double * 3),
                 ("normal", c_double * 3), ("width_axis", c_double * 3),
                 ("height_axis", c_double * 3), ("width", c_double), ("height", c_double)]
 
 
-class GripperInfo(ctypes.Structure):
+class GripperInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("name", c_char_p), ("root_link", c_char_p),
                 ("closing_joint", c_char_p), ("link_count", c_int32), ("joint_count", c_int32),
                 ("width_min", c_double), ("width_max", c_double), ("closing", c_double * 3),
                 ("approach", c_double * 3), ("derivation", c_char_p)]
 
 
-class PluginInfo(ctypes.Structure):
+class PluginInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("name", c_char_p), ("description", c_char_p),
                 ("path", c_char_p), ("abi_version", c_uint32)]
 
 
-class ContactQuery(ctypes.Structure):
+class ContactQuery(_Struct):
     _fields_ = [("struct_size", c_size_t), ("pad_pose", c_double * 16), ("pad_width", c_double),
                 ("pad_height", c_double), ("force", c_double), ("point_count", c_int32),
                 ("points", c_double_p), ("normals", c_double_p), ("areas", c_double_p),
                 ("contact_index", c_int32)]
 
 
-class ContactResult(ctypes.Structure):
+class ContactResult(_Struct):
     _fields_ = [("struct_size", c_size_t), ("weights", c_double_p), ("overlap", c_double),
                 ("normal", c_double * 3), ("point", c_double * 3), ("area", c_double),
                 ("message", c_char * 256)]
 
 
-class PlanOptions(ctypes.Structure):
+class PlanOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("rank", RankOptions), ("approaches", c_int32),
                 ("pregrasp_margin", c_double), ("approach_distance", c_double),
                 ("approach_step", c_double), ("contact_clearance", c_double),
@@ -304,6 +359,9 @@ def _declare(table):
             function.errcheck = _check
         else:
             function.restype = restype
+        integers = {i: t for i, t in enumerate(argtypes) if t in _INTEGER_TYPES}
+        if integers:
+            setattr(lib, name, _range_checked(function, name, integers))
 
 
 _declare(_FUNCTIONS)

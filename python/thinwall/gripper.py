@@ -277,10 +277,11 @@ def plugins(extra_paths=None) -> list:
     def found(_user, path, info, refusal):
         if info:
             i = info.contents
-            records.append(PluginRecord(path.decode(), i.name.decode(), i.description.decode(),
-                                        i.abi_version))
+            records.append(PluginRecord(os.fsdecode(path), i.name.decode("utf-8", "replace"),
+                                        i.description.decode("utf-8", "replace"), i.abi_version))
         else:
-            records.append(PluginRecord(path.decode(), refusal=refusal.decode()))
+            records.append(PluginRecord(os.fsdecode(path),
+                                        refusal=refusal.decode("utf-8", "replace")))
         return 0
 
     if extra_paths and not isinstance(extra_paths, str):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.collections import PolyCollection
 
+from ._files import save_figure
 from .plot import facing_for, project_faces, render, score_figure, view_basis
 
 
@@ -36,7 +37,7 @@ def gripper_figure(smap, maps, grasps, gripper, path=None, title=None, up=(0.0, 
     if len(faces):
         draw_gripper(fig.axes[1], vertices, faces, view_basis(up, facing_for(list(grasps), up)))
     if path is not None:
-        fig.savefig(path, dpi=110)
+        save_figure(fig, path, 110)
         import matplotlib.pyplot as plt
         plt.close(fig)
     return fig

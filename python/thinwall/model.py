@@ -66,6 +66,8 @@ class Model:
             if E is None:
                 raise ValueError("nu overrides the preset only together with E")
             o.poisson_ratio = float(nu)
+            if not 0 <= o.poisson_ratio < 0.5:
+                raise ValueError(f"nu must lie in [0, 0.5), got {nu!r}")
         field = None
         if np.ndim(thickness) == 0:
             o.thickness = _quantity(thickness, "length", "thickness")

@@ -17,6 +17,8 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.colors import LogNorm, Normalize  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
+from ._files import save_figure  # noqa: E402
+
 SCORE_CMAP = "RdYlGn"
 STIFFNESS_CMAP = "viridis"
 
@@ -183,7 +185,7 @@ def render(panels, up=(0.0, 0.0, 1.0), facing=None, path=None, title=None, arrow
         fig.suptitle(title, fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 0.95 if title else 1))
     if path is not None:
-        fig.savefig(path, dpi=dpi)
+        save_figure(fig, path, dpi)
         plt.close(fig)
     return fig
 

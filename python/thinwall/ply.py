@@ -3,10 +3,9 @@ number of raw per-vertex values as extra ``double`` vertex properties (binary li
 MeshLab, CloudCompare and Open3D read it)."""
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import numpy as np
+
+from ._files import write_atomically
 
 
 def colours_for(values, cmap="viridis", log=False, vmin=None, vmax=None) -> np.ndarray:
@@ -61,13 +60,12 @@ def write_ply(path, vertices, faces, colours=None, properties=None) -> None:
     face_record = np.empty(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
     face_record["n"] = 3
     face_record["v"] = faces
-    path = Path(path)
-    temporary = path.with_name(path.name + ".tmp")
-    with open(temporary, "wb") as out:
+
+    def write(out):
         out.write(("\n".join(header) + "\n").encode("ascii"))
         out.write(record.tobytes())
         out.write(face_record.tobytes())
-    os.replace(temporary, path)
+    write_atomically(path, write)
 
 
 def read_ply_header(path) -> list:

@@ -162,10 +162,18 @@ def _check_positive(**values):
             raise ValueError(f"{name} must be a positive number, got {value!r}")
 
 
+# Finest resolution the generators build: the vertex count grows as its square (about 1.0M
+# vertices for the bottle at 1024), and beyond it the arrays alone would take gigabytes.
+MAX_RESOLUTION = 1024
+
+
 def _check_resolution(resolution):
     if not isinstance(resolution, (int, np.integer)) or resolution < 32:
         raise ValueError(f"resolution must be an integer >= 32 (segments around the widest ring; "
                          f"coarser rings give triangles below 25 degrees), got {resolution!r}")
+    if resolution > MAX_RESOLUTION:
+        raise ValueError(f"resolution {resolution} exceeds the limit {MAX_RESOLUTION} (the vertex "
+                         f"count grows as its square: ~{MAX_RESOLUTION}^2 vertices at the limit)")
 
 
 def cylinder(radius=0.03, height=0.1, resolution=64, thickness=3.5e-4, closed=True):

@@ -2,7 +2,7 @@
 contact faces, axes), the width range and the pad sizes."""
 from __future__ import annotations
 
-import json
+from .._files import json_text
 
 
 def register(subparsers) -> None:
@@ -29,7 +29,7 @@ def run(args) -> int:
     if not args.json:
         print(g.describe())
         return 0
-    print(json.dumps({
+    print(json_text({
         "urdf": g.path, "name": g.name, "root_link": g.root_link, "closing_joint": g.closing_joint,
         "width_range": list(g.width_range), "closing_axis": g.closing_axis.tolist(),
         "approach_axis": g.approach_axis.tolist(), "derivation": g.derivation,

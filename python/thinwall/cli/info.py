@@ -1,9 +1,8 @@
 """``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality."""
 from __future__ import annotations
 
-import json
-import math
 
+from .._files import json_text
 from ..units import parse_quantity
 
 BUILTIN_PREFIX = "builtin:"
@@ -44,17 +43,6 @@ def load(spec: str, scale: float = 1.0, target_edge=None, **options):
         raise ValueError(f"built-in shapes are not available: {exc}") from exc
     mesh, _thickness = getattr(shapes, name)()
     return mesh.remesh(target_edge) if target_edge is not None else mesh
-
-
-def _finite(value):
-    """JSON has no infinity: non-finite numbers become null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    return value
 
 
 def summary(spec: str, mesh) -> dict:
@@ -108,5 +96,5 @@ def run(args) -> int:
     else:
         mesh = load(args.mesh, args.scale, target, **options)
     info = summary(args.mesh, mesh)
-    print(json.dumps(_finite(info), indent=2) if args.json else format_text(info))
+    print(json_text(info, indent=2) if args.json else format_text(info))
     return 0

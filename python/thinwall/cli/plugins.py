@@ -2,6 +2,9 @@
 was refused, with the reason."""
 from __future__ import annotations
 
+import os
+import sys
+
 
 def register(subparsers) -> None:
     """Add the ``plugins`` subcommand."""
@@ -25,4 +28,12 @@ def run(args) -> int:
     for r in refused:
         print(f"  refused      {r.path}: {r.refusal}")
     print(f"{len(loaded)} plugin(s), {len(refused)} refused")
+    # A path the user named that was refused is an error (exit 1), not just a line of the list.
+    given = [os.path.abspath(p) for p in args.paths]
+    failed = [r for r in refused if any(os.path.abspath(r.path) == g or
+                                        os.path.abspath(r.path).startswith(g + os.sep) for g in given)]
+    if failed:
+        print(f"thinwall plugins: error: {len(failed)} of the given plugin paths refused",
+              file=sys.stderr)
+        return 1
     return 0

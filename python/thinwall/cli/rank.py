@@ -5,8 +5,8 @@ Each contact model is one entry of PLANNERS: a function (args, smap, score keywo
 """
 from __future__ import annotations
 
-import json
 
+from .._files import write_json
 from ..units import parse_quantity
 from .scores import add_score_arguments, score_keywords
 
@@ -78,6 +78,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from .. import StiffnessMap
+    if args.contacts == "gripper" and not args.gripper:
+        raise ValueError("--contacts gripper needs the gripper: give --gripper URDF")
     smap = StiffnessMap.load(args.map)
     keywords = score_keywords(args)
     planner = "gripper" if args.gripper else args.contacts
@@ -94,8 +96,7 @@ def run(args) -> int:
     if grasps:
         print(grasps.table())
     if args.json:
-        with open(args.json, "w") as out:
-            json.dump(grasps.to_dict(), out, indent=1)
+        write_json(args.json, grasps.to_dict())
         print(f"wrote {args.json}")
     if args.png:
         from ..plot import score_figure

@@ -2,10 +2,10 @@
 summary (text or --json), a Fig. 1-style picture (--png) and a coloured PLY (--ply)."""
 from __future__ import annotations
 
-import json
 
 import numpy as np
 
+from .._files import json_text
 from ..units import parse_quantity
 
 SCORE_FLAGS = {  # option keyword: (flag, unit kind, help)
@@ -91,7 +91,7 @@ def run(args) -> int:
                "scores": {name: statistics(values) for name, values in maps.items()},
                "png": args.png, "ply": args.ply}
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json_text(summary, indent=2))
         return 0
     print(f"{args.map}: {summary['vertices']} vertices, grasp force {keywords['force']:g} N")
     s = summary["stiffness"]

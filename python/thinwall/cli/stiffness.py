@@ -1,12 +1,12 @@
 """``thinwall stiffness MESH -o out.twmap``: the shell model of a mesh and its stiffness map."""
 from __future__ import annotations
 
-import json
 import math
 import time
 
 from ..units import parse_quantity
-from .info import BUILTIN_PREFIX, BUILTINS, _finite
+from .._files import write_json
+from .info import BUILTIN_PREFIX, BUILTINS
 from .info import load as load_mesh
 
 # Widest radius of each built-in shape at its defaults: a target edge becomes a resolution
@@ -63,6 +63,10 @@ def _mesh_and_thickness(args):
         if not target > 0:
             raise ValueError(f"--target-edge must be positive, got {args.target_edge}")
         options["resolution"] = int(round(2 * math.pi * _BUILTIN_RADIUS[name] / target))
+        if options["resolution"] > shapes.MAX_RESOLUTION:
+            raise ValueError(f"--target-edge {args.target_edge} is finer than the built-in {name} "
+                             f"supports (resolution {options['resolution']} > {shapes.MAX_RESOLUTION}, "
+                             f"about {2 * math.pi * _BUILTIN_RADIUS[name] / shapes.MAX_RESOLUTION * 1000:.2g} mm)")
     mesh, field = getattr(shapes, name)(**options)
     return mesh, field if thickness is None else thickness
 
@@ -93,7 +97,5 @@ def run(args) -> int:
         document = dict(summary, mesh=args.mesh, output=args.output, ply=args.ply,
                         model=model.info, provenance=smap.provenance,
                         seconds={"model": model_seconds, "map": map_seconds})
-        with open(args.json, "w", encoding="utf-8") as out:
-            json.dump(_finite(document), out, indent=2)
-            out.write("\n")
+        write_json(args.json, document, indent=2)
     return 0
