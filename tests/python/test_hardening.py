@@ -153,9 +153,15 @@ def test_json_output_is_strict_json(cylinder_map, tmp_path, capsys):
     assert code == 0, err
     document = json.loads(summary.read_text(), parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
     assert document["stiffness"]["max"] is None or np.isfinite(document["stiffness"]["max"])
-    code, printed, _ = run_cli(["gripper", TWO_TIP, "--json"], capsys)
+    # A continuous joint's limits are infinite: printed as null (they were -Infinity / Infinity).
+    urdf = (ROOT / "grippers" / "parallel_pad" / "parallel_pad.urdf").read_text().replace(
+        '<link name="tcp"/>', '<link name="tcp"/><link name="wrist"/><joint name="wrist_joint" '
+        'type="continuous"><parent link="palm"/><child link="wrist"/><axis xyz="0 0 1"/></joint>')
+    (tmp_path / "wrist.urdf").write_text(urdf)
+    code, printed, _ = run_cli(["gripper", tmp_path / "wrist.urdf", "--json"], capsys)
     assert code == 0
-    json.loads(printed, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))
+    joints = json.loads(printed, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))["joints"]
+    assert [j["lower"] for j in joints if j["name"] == "wrist_joint"] == [None]
 
 
 def test_outputs_never_replace_symlinks_or_special_files(cylinder_map, tmp_path, capsys):
