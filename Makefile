@@ -14,12 +14,15 @@ PYTHON_FOR_VENV ?= /usr/bin/python3
 VENV := .venv
 BUILD := build
 BUILD_ASAN := build-asan
+BUILD_FUZZ := build-fuzz
+# Seconds each libFuzzer target runs in `make fuzz` (CI: 60; see docs/fuzzing.md).
+FUZZ_SECONDS ?= 60
 JOBS ?= 2
 # Slow physics validations and the YCB remeshing sweep are not repeated under the sanitizers
 # (they run in the normal build).
 ASAN_EXCLUDE ?= validation|benchmark|Ycb
 
-.PHONY: demo test setup apt venv build build-asan test-c test-asan test-python clean
+.PHONY: demo test setup apt venv build build-asan build-fuzz fuzz test-c test-asan test-python clean
 
 # The whole chain on the built-in bottle: stiffness map, scores, best grasps, Fig. 1-style PNG.
 demo: setup build
@@ -57,6 +60,18 @@ $(BUILD_ASAN)/build.ninja:
 build-asan: $(BUILD_ASAN)/build.ninja
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 
+# The fuzz build: clang 14, ASan + UBSan + libFuzzer, only the library and the fuzz targets.
+$(BUILD_FUZZ)/build.ninja:
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(BUILD_FUZZ) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DTW_FUZZ=ON -DTW_BUILD_TESTS=OFF
+
+build-fuzz: $(BUILD_FUZZ)/build.ninja
+	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzzers
+
+# Every fuzz target for FUZZ_SECONDS on its seed corpus; a finding fails (tests/fuzz/run.sh).
+fuzz: apt build-fuzz
+	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh $(BUILD_FUZZ)
+
 test-c: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
@@ -68,4 +83,4 @@ test-python: build venv
 	$(VENV)/bin/python -m pytest -q tests/python
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN)
+	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ)
