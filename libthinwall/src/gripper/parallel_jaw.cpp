@@ -187,8 +187,9 @@ GripperPtr load_gripper(const std::string& urdf_path, const GripperOptions& opti
     config = json::parse(read_regular_file(config_path, kMaxTextFileBytes), config_path);
     if (!config.is_object()) throw Error(TW_ERR_PARSE, config_path + ": the override file must hold a JSON object");
     static const char* known[] = {"closing_joint", "coupled_joints", "pad_links", "pads", "approach", "ignore_links", "keep_links"};
-    for (const auto& [key, value] : config.object)
-      if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return key == k; }))
+    for (const auto& member : config.object)  // not a structured binding: clang 14 cannot capture one
+      if (const std::string& key = member.first;
+          std::none_of(std::begin(known), std::end(known), [&](const char* k) { return key == k; }))
         throw Error(TW_ERR_PARSE, config_path + ": unknown key \"" + key + "\"");
     for (const char* key : {"ignore_links", "keep_links"})
       if (const auto* v = config.find(key)) {
