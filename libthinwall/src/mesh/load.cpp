@@ -16,7 +16,6 @@
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
-#include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
@@ -75,31 +74,50 @@ void check_ply(const std::string& path, uintmax_t size) {
   const size_t end = head.find("end_header");
   if (head.compare(0, 3, "ply") != 0 || end == std::string::npos)
     parse_error(path, "not a PLY file (no 'ply' ... 'end_header' header in the first 64 KiB)");
+  // The header is checked strictly: assimp's reader loops forever on some malformed ones.
+  for (size_t i = 0; i < end; ++i)
+    if (!std::isprint(static_cast<unsigned char>(head[i])) && head[i] != '\n' && head[i] != '\r' && head[i] != '\t')
+      parse_error(path, "PLY header byte " + std::to_string(i) + " is not printable text");
+  static const char* const kTypes[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  auto known_type = [](const std::string& t) {
+    return std::any_of(std::begin(kTypes), std::end(kTypes), [&](const char* k) { return t == k; });
+  };
   std::istringstream lines(head.substr(0, end));
   std::string line, format;
-  uint64_t minimum = 0, element = 0, element_bytes = 0;
+  uint64_t minimum = 0, element = 0, element_bytes = 0, line_number = 0;
   bool binary = false;
   auto close_element = [&] { minimum += element * element_bytes; };
   while (std::getline(lines, line)) {
-    std::istringstream words(line);
-    std::string word, type;
-    words >> word;
-    if (word == "format") {
-      words >> format;
+    ++line_number;
+    std::istringstream split(line);
+    std::vector<std::string> w;
+    for (std::string word; split >> word;) w.push_back(word);
+    auto bad = [&] { parse_error(path, "PLY header line " + std::to_string(line_number) + " is malformed: '" + line + "'"); };
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info" || (line_number == 1 && w[0] == "ply")) continue;
+    if (w[0] == "format") {
+      if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) bad();
+      format = w[1];
       binary = format != "ascii";
-    } else if (word == "element") {
+    } else if (w[0] == "element") {
+      if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos || w[2].size() > 10) bad();
       close_element();
-      words >> type >> element;
+      element = std::stoull(w[2]);
       element_bytes = 0;
-    } else if (word == "property") {
-      words >> type;
+    } else if (w[0] == "property") {
+      const bool list = w.size() == 5 && w[1] == "list" && known_type(w[2]) && known_type(w[3]);
+      if (!list && !(w.size() == 3 && known_type(w[1]))) bad();
+      const std::string& type = w[1];
       // Smallest size of one value: a digit and a space in text, the type's width in binary.
-      const bool wide = type == "double" || type == "float64" || type == "int64" || type == "uint64";
+      const bool wide = type == "double" || type == "float64";
       const bool four = type == "float" || type == "float32" || type == "int" || type == "int32" ||
                         type == "uint" || type == "uint32";
-      element_bytes += binary ? (type == "list" ? 1 : wide ? 8 : four ? 4 : 1) : 2;
+      element_bytes += binary ? (list ? 1 : wide ? 8 : four ? 4 : 1) : 2;
+    } else {
+      bad();
     }
   }
+  if (format.empty()) parse_error(path, "PLY header has no format line");
   close_element();
   if (minimum > size)
     parse_error(path, "PLY header claims elements needing at least " + std::to_string(minimum) +
@@ -181,9 +199,11 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
   std::vector<int32_t> triangles;
   auto add_mesh = [&](const aiMesh& mesh, const Eigen::Matrix4d& transform) {
     const int64_t base = static_cast<int64_t>(points.size() / 3);
+    if (mesh.mNumVertices > 0 && !mesh.mVertices) throw Error(TW_ERR_PARSE, "a mesh has vertices but no positions");
+    if (mesh.mNumFaces > 0 && !mesh.mFaces) throw Error(TW_ERR_PARSE, "a mesh has faces but no face list");
     if (base + mesh.mNumVertices > 2147483647ll) throw Error(TW_ERR_MESH, "more than 2^31 vertices");
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D& raw = mesh.mVertices[v];
+      const aiVector3D& raw = mesh.mVertices[v];  // mVertices checked non-null by the caller
       if (!std::isfinite(raw.x) || !std::isfinite(raw.y) || !std::isfinite(raw.z))
         throw Error(TW_ERR_PARSE, "vertex " + std::to_string(base + v) + " has a non-finite coordinate (" +
                                       std::to_string(raw.x) + ", " + std::to_string(raw.y) + ", " + std::to_string(raw.z) + ")");
@@ -193,28 +213,41 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
     const bool mirrored = transform.topLeftCorner<3, 3>().determinant() < 0;
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) {  // points and lines
+      if (face.mNumIndices < 3 || !face.mIndices) {  // points and lines
         ++skipped;
         continue;
       }
-      const int32_t a = static_cast<int32_t>(base + face.mIndices[0]), b = static_cast<int32_t>(base + face.mIndices[1]),
-                    c = static_cast<int32_t>(base + face.mIndices[2]);
-      triangles.insert(triangles.end(), {a, mirrored ? c : b, mirrored ? b : c});
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh.mNumVertices)
+          throw Error(TW_ERR_PARSE, "face " + std::to_string(f) + " uses vertex " + std::to_string(face.mIndices[k]) +
+                                        " of a mesh with " + std::to_string(mesh.mNumVertices));
+      // Polygons become triangle fans (as the OFF reader does).
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        const int32_t a = static_cast<int32_t>(base + face.mIndices[0]), b = static_cast<int32_t>(base + face.mIndices[k]),
+                      c = static_cast<int32_t>(base + face.mIndices[k + 1]);
+        triangles.insert(triangles.end(), {a, mirrored ? c : b, mirrored ? b : c});
+      }
     }
   };
+  constexpr int kMaxNodeDepth = 1000;  // recursion below; no real scene nests this deep
+  int depth = 0;
   std::function<void(const aiNode&, const Eigen::Matrix4d&)> visit = [&](const aiNode& node, const Eigen::Matrix4d& parent) {
     Eigen::Matrix4d local;
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) local(r, c) = node.mTransformation[r][c];
     const Eigen::Matrix4d transform = parent * local;
     for (unsigned m = 0; m < node.mNumMeshes; ++m)
-      if (node.mMeshes[m] < scene.mNumMeshes) add_mesh(*scene.mMeshes[node.mMeshes[m]], transform);
-    for (unsigned c = 0; c < node.mNumChildren; ++c) visit(*node.mChildren[c], transform);
+      if (node.mMeshes && scene.mMeshes && node.mMeshes[m] < scene.mNumMeshes && scene.mMeshes[node.mMeshes[m]]) add_mesh(*scene.mMeshes[node.mMeshes[m]], transform);
+    if (++depth > kMaxNodeDepth) throw Error(TW_ERR_PARSE, "the scene's node tree is deeper than " + std::to_string(kMaxNodeDepth));
+    for (unsigned c = 0; c < node.mNumChildren; ++c)
+      if (node.mChildren && node.mChildren[c]) visit(*node.mChildren[c], transform);
+    --depth;
   };
   if (scene.mRootNode) {
     visit(*scene.mRootNode, Eigen::Matrix4d::Identity());
   } else {
-    for (unsigned m = 0; m < scene.mNumMeshes; ++m) add_mesh(*scene.mMeshes[m], Eigen::Matrix4d::Identity());
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m)
+      if (scene.mMeshes && scene.mMeshes[m]) add_mesh(*scene.mMeshes[m], Eigen::Matrix4d::Identity());
   }
   vertices = Eigen::Map<Vertices>(points.data(), static_cast<int64_t>(points.size() / 3), 3);
   faces = Eigen::Map<Faces>(triangles.data(), static_cast<int64_t>(triangles.size() / 3), 3);
@@ -245,8 +278,10 @@ void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces,
   Assimp::Importer importer;
   // Coordinates as the file stores them (as URDF tools read COLLADA), no Y-up rotation.
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
-  // Polygons become triangles; vertices are neither joined nor dropped here (build_mesh counts that).
-  const unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  // No post-processing: assimp's steps abort() on some malformed files (a PLY found by fuzz_mesh);
+  // collect_scene checks the indices and makes polygons into triangle fans itself. Vertices are
+  // neither joined nor dropped here (build_mesh counts that).
+  const unsigned flags = 0;
   const aiScene* scene = memory ? importer.ReadFileFromMemory(memory->data(), memory->size(), flags,
                                                               lower_extension(path).substr(1).c_str())
                                 : importer.ReadFile(path, flags);
