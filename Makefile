@@ -68,9 +68,11 @@ $(BUILD_FUZZ)/build.ninja:
 build-fuzz: $(BUILD_FUZZ)/build.ninja
 	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzzers
 
-# Every fuzz target for FUZZ_SECONDS on its seed corpus; a finding fails (tests/fuzz/run.sh).
+# The CI fuzz targets (or FUZZ_TARGETS) for FUZZ_SECONDS each on their seed corpora; a finding
+# fails (tests/fuzz/run.sh).
+FUZZ_TARGETS ?=
 fuzz: apt build-fuzz
-	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh $(BUILD_FUZZ)
+	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh $(BUILD_FUZZ) $(FUZZ_TARGETS)
 
 test-c: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

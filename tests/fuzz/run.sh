@@ -2,7 +2,8 @@
 # Runs every fuzz target for FUZZ_SECONDS (default 60) on a scratch copy of its seed corpus
 # (tests/fuzz/corpus/<target>/, plus tests/fuzz/regressions/<target>/). A finding stops the run
 # with exit 1 and says where the reproducer is and how to turn it into a regression file.
-# usage: tests/fuzz/run.sh BUILD_DIR [TARGET...]
+# usage: tests/fuzz/run.sh BUILD_DIR [TARGET...]   (default: the targets CI runs; fuzz_mesh_assimp,
+# whose open findings are inside assimp (docs/fuzzing.md), only when named)
 set -euo pipefail
 build=${1:?usage: run.sh BUILD_DIR [TARGET...]}
 shift

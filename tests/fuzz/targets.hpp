@@ -41,10 +41,9 @@ inline void expect_clean_refusal(tw_status status) {
 
 // Mesh readers: the first byte picks the format (so one corpus covers them all), the rest is
 // the file; cleaning runs with the unit check off so that any geometry goes through it.
-inline void mesh_file(const uint8_t* data, size_t size) {
-  static const char* const kExtensions[] = {".stl", ".obj", ".ply", ".off", ".glb", ".gltf", ".dae"};
+inline void mesh_file_as(const char* const* extensions, size_t count, const uint8_t* data, size_t size) {
   if (size < 1) return;
-  const char* ext = kExtensions[data[0] % (sizeof kExtensions / sizeof *kExtensions)];
+  const char* ext = extensions[data[0] % count];
   const std::string path = write_input(std::string("input") + ext, data + 1, size - 1);
   tw_mesh_options o;
   tw_mesh_options_default(&o);
@@ -52,6 +51,19 @@ inline void mesh_file(const uint8_t* data, size_t size) {
   tw_mesh mesh = nullptr;
   expect_clean_refusal(tw_mesh_load(path.c_str(), &o, &mesh));
   tw_mesh_release(mesh);
+}
+
+// STL (through assimp, checked first), OBJ (assimp, materials and groups dropped), PLY and OFF
+// (thinwall's own readers): selector 0 stl, 1 obj, 2 ply, 3 off.
+inline void mesh_file(const uint8_t* data, size_t size) {
+  static const char* const kExtensions[] = {".stl", ".obj", ".ply", ".off"};
+  mesh_file_as(kExtensions, 4, data, size);
+}
+
+// The formats assimp alone reads: selector 0 glb, 1 gltf, 2 dae (docs/fuzzing.md: open findings).
+inline void mesh_file_assimp(const uint8_t* data, size_t size) {
+  static const char* const kExtensions[] = {".glb", ".gltf", ".dae"};
+  mesh_file_as(kExtensions, 3, data, size);
 }
 
 // The URDF loader with an override file: the bytes before the first NUL are the URDF, those

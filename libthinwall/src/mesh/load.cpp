@@ -68,26 +68,45 @@ void check_stl(const std::string& path, uintmax_t size) {
                           " bytes, shorter than a binary STL header (84 bytes) and not ASCII 'solid ...'");
 }
 
-// PLY: the element counts of the header must fit in the file (assimp reserves them up front).
-void check_ply(const std::string& path, uintmax_t size) {
-  const std::string head = read_prefix(path, 65536);
-  const size_t end = head.find("end_header");
-  if (head.compare(0, 3, "ply") != 0 || end == std::string::npos)
+// A PLY header: elements in file order, each with its properties.
+struct PlyProperty {
+  std::string name, type, count_type;  // count_type non-empty for a list
+};
+struct PlyElement {
+  std::string name;
+  uint64_t count = 0;
+  std::vector<PlyProperty> properties;
+};
+struct PlyHeader {
+  std::string format;
+  std::vector<PlyElement> elements;
+  size_t body = 0;  // offset of the first byte after end_header's line
+};
+
+// Width in bytes of a PLY scalar type (0 for an unknown one).
+int ply_width(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+// PLY is read here (assimp's reader loops forever or aborts on some malformed files): the
+// header strictly (printable, known keywords and types, numeric counts that fit the file).
+PlyHeader read_ply_header(const std::string& path, const std::string& data) {
+  const size_t end = data.find("end_header");
+  if (data.compare(0, 3, "ply") != 0 || end == std::string::npos || end > 65536)
     parse_error(path, "not a PLY file (no 'ply' ... 'end_header' header in the first 64 KiB)");
-  // The header is checked strictly: assimp's reader loops forever on some malformed ones.
   for (size_t i = 0; i < end; ++i)
-    if (!std::isprint(static_cast<unsigned char>(head[i])) && head[i] != '\n' && head[i] != '\r' && head[i] != '\t')
+    if (!std::isprint(static_cast<unsigned char>(data[i])) && data[i] != '\n' && data[i] != '\r' && data[i] != '\t')
       parse_error(path, "PLY header byte " + std::to_string(i) + " is not printable text");
-  static const char* const kTypes[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
-                                       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
-  auto known_type = [](const std::string& t) {
-    return std::any_of(std::begin(kTypes), std::end(kTypes), [&](const char* k) { return t == k; });
-  };
-  std::istringstream lines(head.substr(0, end));
-  std::string line, format;
-  uint64_t minimum = 0, element = 0, element_bytes = 0, line_number = 0;
-  bool binary = false;
-  auto close_element = [&] { minimum += element * element_bytes; };
+  PlyHeader h;
+  h.body = data.find('\n', end);
+  h.body = h.body == std::string::npos ? data.size() : h.body + 1;
+  std::istringstream lines(data.substr(0, end));
+  std::string line;
+  uint64_t minimum = 0, line_number = 0;
   while (std::getline(lines, line)) {
     ++line_number;
     std::istringstream split(line);
@@ -97,31 +116,96 @@ void check_ply(const std::string& path, uintmax_t size) {
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info" || (line_number == 1 && w[0] == "ply")) continue;
     if (w[0] == "format") {
       if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) bad();
-      format = w[1];
-      binary = format != "ascii";
+      h.format = w[1];
     } else if (w[0] == "element") {
       if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos || w[2].size() > 10) bad();
-      close_element();
-      element = std::stoull(w[2]);
-      element_bytes = 0;
-    } else if (w[0] == "property") {
-      const bool list = w.size() == 5 && w[1] == "list" && known_type(w[2]) && known_type(w[3]);
-      if (!list && !(w.size() == 3 && known_type(w[1]))) bad();
-      const std::string& type = w[1];
-      // Smallest size of one value: a digit and a space in text, the type's width in binary.
-      const bool wide = type == "double" || type == "float64";
-      const bool four = type == "float" || type == "float32" || type == "int" || type == "int32" ||
-                        type == "uint" || type == "uint32";
-      element_bytes += binary ? (list ? 1 : wide ? 8 : four ? 4 : 1) : 2;
+      h.elements.push_back({w[1], std::stoull(w[2]), {}});
+    } else if (w[0] == "property" && !h.elements.empty()) {
+      const bool list = w.size() == 5 && w[1] == "list" && ply_width(w[2]) && ply_width(w[3]);
+      if (!list && !(w.size() == 3 && ply_width(w[1]))) bad();
+      h.elements.back().properties.push_back(list ? PlyProperty{w[4], w[3], w[2]} : PlyProperty{w[2], w[1], ""});
     } else {
       bad();
     }
   }
-  if (format.empty()) parse_error(path, "PLY header has no format line");
-  close_element();
-  if (minimum > size)
+  if (h.format.empty()) parse_error(path, "PLY header has no format line");
+  // Smallest size of one value: a digit and a space in text, the type's width in binary.
+  for (const auto& e : h.elements) {
+    if (e.properties.empty() && e.count > data.size())
+      parse_error(path, "PLY element " + e.name + " claims " + std::to_string(e.count) + " entries of nothing");
+    uint64_t bytes = 0;
+    for (const auto& p : e.properties) bytes += h.format == "ascii" ? 2 : ply_width(p.count_type.empty() ? p.type : p.count_type);
+    minimum += e.count * bytes;
+  }
+  if (minimum > data.size() - h.body)
     parse_error(path, "PLY header claims elements needing at least " + std::to_string(minimum) +
-                          " bytes but the file has " + std::to_string(size) + " bytes: truncated");
+                          " bytes but the file has " + std::to_string(data.size()) + " bytes: truncated");
+  return h;
+}
+
+// Reads a PLY file's vertex positions (x, y, z) and faces (vertex_indices / vertex_index lists,
+// fanned into triangles); other elements and properties are skipped.
+void read_ply(const std::string& path, Vertices& vertices, Faces& faces) {
+  const std::string data = read_regular_file(path);
+  const PlyHeader h = read_ply_header(path, data);
+  const bool ascii = h.format == "ascii", swap = h.format == "binary_big_endian";
+  size_t at = h.body;
+  std::istringstream text(ascii ? data.substr(at) : std::string());
+  auto value = [&](const std::string& type) -> double {
+    if (ascii) {
+      std::string word;
+      if (!(text >> word)) parse_error(path, "the PLY body ends early");
+      char* end = nullptr;
+      const double v = std::strtod(word.c_str(), &end);
+      if (end == word.c_str() || *end) parse_error(path, "PLY value '" + word + "' is not a number");
+      return v;
+    }
+    const int width = ply_width(type);
+    if (at + width > data.size()) parse_error(path, "the PLY body ends early");
+    unsigned char b[8];
+    std::memcpy(b, data.data() + at, width);
+    at += width;
+    if (swap) std::reverse(b, b + width);
+    const bool is_signed = type[0] != 'u', is_float = type == "float" || type == "float32" || type == "double" || type == "float64";
+    if (is_float && width == 4) { float f; std::memcpy(&f, b, 4); return f; }
+    if (is_float) { double d; std::memcpy(&d, b, 8); return d; }
+    uint64_t u = 0;
+    std::memcpy(&u, b, width);
+    if (is_signed && width < 8 && (u >> (8 * width - 1))) u |= ~0ull << (8 * width);
+    return is_signed ? static_cast<double>(static_cast<int64_t>(u)) : static_cast<double>(u);
+  };
+  std::vector<double> points;
+  std::vector<int32_t> triangles;
+  for (const auto& e : h.elements) {
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    for (uint64_t i = 0; i < e.count; ++i) {
+      double xyz[3] = {0, 0, 0};
+      std::vector<int64_t> polygon;
+      for (const auto& p : e.properties) {
+        if (p.count_type.empty()) {
+          const double v = value(p.type);
+          if (is_vertex && (p.name == "x" || p.name == "y" || p.name == "z")) xyz[p.name[0] - 'x'] = v;
+          continue;
+        }
+        const double n = value(p.count_type);
+        if (!(n >= 0 && n <= 1e6)) parse_error(path, "PLY list of " + std::to_string(n) + " entries");
+        const bool corners = is_face && (p.name == "vertex_indices" || p.name == "vertex_index");
+        for (int64_t k = 0; k < static_cast<int64_t>(n); ++k) {
+          const double index = value(p.type);
+          if (corners) polygon.push_back(static_cast<int64_t>(index));
+        }
+      }
+      if (is_vertex) points.insert(points.end(), xyz, xyz + 3);
+      for (size_t k = 1; k + 1 < polygon.size(); ++k)
+        for (int64_t corner : {polygon[0], polygon[k], polygon[k + 1]}) {
+          if (corner < 0 || corner > 2147483647) parse_error(path, "PLY face " + std::to_string(i) + " uses vertex " + std::to_string(corner));
+          triangles.push_back(static_cast<int32_t>(corner));
+        }
+    }
+  }
+  if (points.size() / 3 > 2147483647ull) parse_error(path, "more than 2^31 vertices");
+  vertices = Eigen::Map<Vertices>(points.data(), static_cast<int64_t>(points.size() / 3), 3);
+  faces = Eigen::Map<Faces>(triangles.data(), static_cast<int64_t>(triangles.size() / 3), 3);
 }
 
 // OFF is read here: assimp's reader clamps out-of-range indices and trusts the header's counts.
@@ -352,12 +436,13 @@ void read_mesh_file(const std::string& path, double scale, Vertices& vertices, F
   if (size == 0) parse_error(path, "the file is empty");
   const std::string ext = lower_extension(path);
   if (ext == ".stl") check_stl(path, size);
-  if (ext == ".ply") check_ply(path, size);
   if (ext == ".off") {
     read_off(path, vertices, faces);
   } else if (ext == ".obj") {
     const std::string geometry = obj_geometry_only(read_regular_file(path));
     read_with_assimp(path, vertices, faces, &geometry);
+  } else if (ext == ".ply") {
+    read_ply(path, vertices, faces);
   } else {
     read_with_assimp(path, vertices, faces);
   }

@@ -1,0 +1,7 @@
+// libFuzzer entry of tw_fuzz::mesh_file_assimp (targets.hpp); see docs/fuzzing.md.
+#include "targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  tw_fuzz::mesh_file_assimp(data, size);
+  return 0;
+}
