@@ -130,20 +130,27 @@ void validate_arrays(const fem::StiffnessMap& map, const Reader& r) {
   for (int32_t v = 0; v < nv; ++v) {
     const std::string vertex = "vertex " + std::to_string(v) + ": ";
     const int32_t flags = map.flags[v], partner = map.partner[v];
+    const int32_t kind = flags & (TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED);
     const double s = map.stiffness[v];
     if (partner < -1 || partner >= nv) r.fail(vertex + "partner " + std::to_string(partner) + " is out of range");
     if (partner == v) r.fail(vertex + "is its own partner");
-    if (flags != TW_MAP_PAIRED && flags != TW_MAP_SINGLE && flags != TW_MAP_CLAMPED)
-      r.fail(vertex + "flags " + std::to_string(flags) + " are not exactly one of PAIRED, SINGLE, CLAMPED");
+    if (flags & ~(TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED | TW_MAP_INNER | TW_MAP_SOLID))
+      r.fail(vertex + "has unknown flags " + std::to_string(flags));
     if (map.rule[v] < TW_ANTIPODE_NONE || map.rule[v] > TW_ANTIPODE_HORIZONTAL)
       r.fail(vertex + "unknown antipode rule " + std::to_string(map.rule[v]));
-    if (flags == TW_MAP_CLAMPED) {
+    if ((flags & TW_MAP_SOLID) && !(flags & TW_MAP_INNER)) r.fail(vertex + "is SOLID without INNER");
+    if (flags & TW_MAP_INNER) {  // never a contact: stiffness NaN, no partner, no load case
+      if (kind || partner != -1 || !std::isnan(s)) r.fail(vertex + "is INNER but has a load case, a partner or a stiffness");
+      continue;
+    }
+    if (kind != TW_MAP_PAIRED && kind != TW_MAP_SINGLE && kind != TW_MAP_CLAMPED)
+      r.fail(vertex + "flags " + std::to_string(flags) + " are not exactly one of PAIRED, SINGLE, CLAMPED");
+    if (kind == TW_MAP_CLAMPED) {
       if (!(std::isinf(s) && s > 0)) r.fail(vertex + "is CLAMPED but its stiffness is " + std::to_string(s) + ", not +inf");
       continue;
     }
     if (!(std::isfinite(s) && s > 0)) r.fail(vertex + "stiffness " + std::to_string(s) + " is not a positive finite number");
-    if ((flags == TW_MAP_PAIRED) != (partner >= 0))
-      r.fail(vertex + (partner >= 0 ? "has a partner but is not flagged PAIRED" : "is PAIRED without a partner"));
+    if (kind == TW_MAP_PAIRED && partner < 0) r.fail(vertex + "is PAIRED without a partner");
     if (!finite(map.displacement, 3 * size_t(v), 3) || !finite(map.partner_displacement, 3 * size_t(v), 3) ||
         !finite(map.compliance, 9 * size_t(v), 9))
       r.fail(vertex + "has a non-finite displacement or compliance");
