@@ -380,7 +380,7 @@ void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces,
     throw Error(e.status(), path + ": " + e.what());
   }
   if (faces.rows() == 0)
-    parse_error(path, "the file holds no triangles (" + std::to_string(scene->mNumMeshes) + " meshes, " +
+    parse_error(path, "the file holds no faces with three or more corners (" + std::to_string(scene->mNumMeshes) + " meshes, " +
                           std::to_string(skipped) + " point or line primitives)");
 }
 
