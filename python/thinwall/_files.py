@@ -3,11 +3,11 @@ temporary in the same folder that no error path leaves behind, and JSON that is 
 from __future__ import annotations
 
 import json
-import math
 import os
 import stat
 from pathlib import Path
 
+from ._json import finite
 from .errors import ThinwallIOError
 
 
@@ -76,20 +76,9 @@ def save_figure(fig, path, dpi) -> None:
     write_atomically(path, lambda out: fig.savefig(out, dpi=dpi, format=suffix))
 
 
-def _json_safe(value):
-    """value with every non-finite float (+inf stiffness of a clamped vertex, NaN) as None."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    return value
-
-
 def json_text(data, indent=1) -> str:
     """data as strict JSON: non-finite numbers (JSON has none) become null."""
-    return json.dumps(_json_safe(data), indent=indent, allow_nan=False)
+    return json.dumps(finite(data), indent=indent, allow_nan=False)
 
 
 def write_json(path, data, indent=1) -> None:

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "error.hpp"
+#include "base/error.hpp"
 
 namespace tw {
 namespace {

@@ -14,8 +14,8 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "base/error.hpp"
 #include "base/files.hpp"
-#include "error.hpp"
 #include "mesh/build.hpp"
 
 namespace tw::gripper {

@@ -9,10 +9,9 @@
 #include <fstream>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "base/error.hpp"
 #include "base/files.hpp"
-#include "error.hpp"
+#include "base/json.hpp"
 #include "mesh/build.hpp"
 
 namespace tw::io {
@@ -244,8 +243,12 @@ fem::StiffnessMapPtr parse_twmap(const std::string& bytes, const std::string& pa
   for (int64_t k = 0; k < faces.size(); ++k)
     if (faces.data()[k] < 0 || faces.data()[k] >= nv) r.fail("face " + std::to_string(k / 3) + " has a vertex out of range");
   validate_arrays(*map, r);
-  if (!nlohmann::json::accept(map->provenance_json) || !nlohmann::json::parse(map->provenance_json).is_object())
-    r.fail("the provenance is not a JSON object");
+  bool provenance_is_object = false;
+  try {
+    provenance_is_object = json::parse(map->provenance_json, path + " provenance").is_object();
+  } catch (const Error&) {
+  }
+  if (!provenance_is_object) r.fail("the provenance is not a JSON object");
 
   tw_mesh_options options;
   tw_mesh_options_default(&options);

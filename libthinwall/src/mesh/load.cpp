@@ -20,8 +20,8 @@
 
 #include <Eigen/Geometry>
 
+#include "base/error.hpp"
 #include "base/files.hpp"
-#include "error.hpp"
 #include "mesh/build.hpp"
 
 namespace tw {

@@ -12,7 +12,7 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
 #include "mesh/build.hpp"
 #include "mesh/clean.hpp"
 #include "mesh/remesh.hpp"

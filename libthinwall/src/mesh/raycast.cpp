@@ -12,9 +12,9 @@
 #include <Eigen/Geometry>
 #include <embree3/rtcore.h>
 #include <memory>
-#include <tbb/parallel_for.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 
 namespace tw {
 
@@ -222,7 +222,7 @@ Vertices ray_starts(const Mesh& mesh) {
 }  // namespace
 
 void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner, double* hit_point,
-                       double* distance, int32_t* rule, const std::vector<char>* target) {
+                       double* distance, int32_t* rule, int threads, const std::vector<char>* target) {
   const Settings s = settings_of(mesh, options);
   const Eigen::Index nv = mesh.vertices.rows();
   if (mesh.normals.rows() != nv)
@@ -234,7 +234,7 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
   const RayScene scene(mesh);
   const Vertices starts = ray_starts(mesh);
 
-  tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index i) {
+  parallel_for(Eigen::Index(0), nv, threads, [&](Eigen::Index i) {
     const Eigen::Vector3d n = mesh.normals.row(i).transpose();
     const Eigen::Vector3d start = starts.row(i).transpose();
     Antipode found;

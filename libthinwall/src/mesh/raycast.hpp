@@ -29,11 +29,12 @@ class RayScene {
 // Antipode of every vertex per DESIGN.md §5: first exit of the ray from x along -n(x); under
 // TW_PINCH_AUTO, retried along -n projected perpendicular to up. Outputs (each may be null):
 // partner vertex (nearest vertex of the hit face, -1 if none), hit point (nv x 3), distance, rule
-// (tw_antipode_rule); hit point and distance are NaN where no rule found a partner. With a
-// target mask (one entry per vertex), only target vertices get partners, and faces with a vertex
-// outside the mask are crossed: the partner is the outer face across a solid wall and its cavity.
+// (tw_antipode_rule); hit point and distance are NaN where no rule found a partner. Runs on
+// `threads` cores (base/parallel.hpp rule). With a target mask (one entry per vertex), only
+// target vertices get partners, and faces with a vertex outside the mask are crossed: the
+// partner is the outer face across a solid wall and its cavity.
 void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner,
-                       double* hit_point, double* distance, int32_t* rule,
+                       double* hit_point, double* distance, int32_t* rule, int threads = 0,
                        const std::vector<char>* target = nullptr);
 
 }  // namespace tw

@@ -23,9 +23,9 @@
 #include <limits>
 
 #include <Eigen/Geometry>
-#include <tbb/parallel_for.h>
 
-#include "error.hpp"
+#include "base/error.hpp"
+#include "base/parallel.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"
 
@@ -226,7 +226,7 @@ WallAnalysis analyse_walls(const Mesh& mesh, const WallSettings& settings) {
   a.opposite.assign(3 * std::size_t(nv), std::nan(""));
   a.wall_class.assign(std::size_t(nv), kWallSingle);
   a.outer_neighbour.assign(std::size_t(nv), -1);
-  tbb::parallel_for(int32_t(0), nv, [&](int32_t v) {
+  parallel_for(int32_t(0), nv, 0, [&](int32_t v) {
     const Eigen::Vector3d x = mesh.vertices.row(v).transpose(), n = mesh.normals.row(v).transpose();
     if (!(n.allFinite() && n.norm() > 0.5)) return;
     double t = 0;

@@ -1,12 +1,9 @@
 """``thinwall info MESH``: counts, extents, watertightness, cleaning report, triangle quality, walls."""
 from __future__ import annotations
 
-
 from .._files import json_text
 from ..units import parse_quantity
-
-BUILTIN_PREFIX = "builtin:"
-BUILTINS = ("bottle", "cup", "cylinder")
+from ._common import BUILTIN_PREFIX, BUILTINS, load_mesh
 
 
 def register(subparsers) -> None:
@@ -25,24 +22,6 @@ def register(subparsers) -> None:
                         help="keep every connected component (default: the largest only)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
     parser.set_defaults(run=run)
-
-
-def load(spec: str, scale: float = 1.0, target_edge=None, **options):
-    """The Mesh named by a file path or ``builtin:NAME`` (built-ins come from thinwall.shapes)."""
-    from ..mesh import Mesh
-    if not spec.startswith(BUILTIN_PREFIX):
-        return Mesh.load(spec, scale=scale, target_edge=target_edge, **options)
-    name = spec[len(BUILTIN_PREFIX):]
-    if name not in BUILTINS:
-        raise ValueError(f"unknown built-in shape '{name}' (known: {', '.join(BUILTINS)})")
-    if scale != 1.0:
-        raise ValueError("--scale does not apply to built-in shapes (they are in metres)")
-    try:
-        from .. import shapes
-    except ImportError as exc:
-        raise ValueError(f"built-in shapes are not available: {exc}") from exc
-    mesh, _thickness = getattr(shapes, name)()
-    return mesh.remesh(target_edge) if target_edge is not None else mesh
 
 
 def summary(spec: str, mesh) -> dict:
@@ -93,9 +72,9 @@ def run(args) -> int:
     options = {"clean": not args.no_clean, "keep_largest_component": not args.all_components}
     target = parse_quantity(args.target_edge, "length") if args.target_edge else None
     if args.mesh.startswith(BUILTIN_PREFIX):
-        mesh = load(args.mesh, args.scale, target)
+        mesh = load_mesh(args.mesh, args.scale, target)
     else:
-        mesh = load(args.mesh, args.scale, target, **options)
+        mesh = load_mesh(args.mesh, args.scale, target, **options)
     info = summary(args.mesh, mesh)
     print(json_text(info, indent=2) if args.json else format_text(info))
     return 0

@@ -5,8 +5,6 @@ Each contact model is one entry of PLANNERS: a function (args, smap, score keywo
 """
 from __future__ import annotations
 
-
-from .._files import write_json
 from ..units import parse_quantity
 from .scores import add_score_arguments, score_keywords
 
@@ -22,7 +20,8 @@ def rank_point(args, smap, keywords):
 
 def rank_gripper(args, smap, keywords):
     """A URDF gripper (--gripper) with a contact plugin (--contact): ranked root poses."""
-    from ..gripper import Gripper, plan
+    from ..gripper import Gripper
+    from ..planner import plan
     gripper = Gripper.from_urdf(args.gripper, config=args.gripper_config)
     args.loaded_gripper = gripper
     return plan(smap, gripper, contact=args.contact, top=args.top, approaches=args.approaches,
@@ -96,7 +95,9 @@ def run(args) -> int:
     if grasps:
         print(grasps.table())
     if args.json:
-        write_json(args.json, grasps.to_dict())
+        from ..export import grasps_document, save_document
+        save_document(grasps_document(grasps, getattr(args, "loaded_gripper", None), map_file=args.map,
+                                      up=keywords.get("up", (0, 0, 1))), args.json)
         print(f"wrote {args.json}")
     if args.png:
         from ..plot import score_figure
