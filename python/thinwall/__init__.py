@@ -50,6 +50,11 @@ from .hand import Hand, HandGrasps, ferrari_canny  # noqa: E402
 
 __all__ += ["Hand", "HandGrasps", "ferrari_canny"]
 
+# the built-in test objects, as the README uses them (thinwall.shapes.bottle())
+from . import shapes  # noqa: E402
+
+__all__ += ["shapes"]
+
 # solid walls and mid-surfaces (issue 15)
 from .walls import MidSurface, Walls  # noqa: E402
 

@@ -18,6 +18,10 @@ namespace {
 }
 
 
+// Limits of the approach sweep (documented in docs/grippers.md and thinwall.h).
+constexpr double kMaxApproachDistance = 1.0;
+constexpr double kMaxApproachSteps = 1000;
+
 }  // namespace
 
 void check_score_options(const tw_score_options& o, const char* function) {
@@ -36,7 +40,7 @@ void check_score_options(const tw_score_options& o, const char* function) {
   positive(o.radius, "radius");
   positive(o.curvature_unit, "curvature_unit");
   const Eigen::Vector3d up(o.up[0], o.up[1], o.up[2]);
-  if (!up.allFinite() || !(up.norm() > 0))
+  if (!up.allFinite() || !(up.stableNorm() > 0))
     throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option up = (" +
                                              std::to_string(o.up[0]) + ", " + std::to_string(o.up[1]) + ", " +
                                              std::to_string(o.up[2]) + ") must be a finite non-zero vector");
@@ -75,6 +79,16 @@ void check_plan_options(const tw_plan_options& o, const char* function) {
   check(o.pregrasp_margin, "pregrasp_margin", false);
   check(o.approach_distance, "approach_distance", false);
   check(o.approach_step, "approach_step", false);
+  // The sweep along each approach is approach_distance / approach_step collision checks.
+  if (o.approach_distance > kMaxApproachDistance)
+    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_distance = " +
+                                             std::to_string(o.approach_distance) + " m exceeds the limit of " +
+                                             std::to_string(kMaxApproachDistance) + " m");
+  if (o.approach_step > 0 && o.approach_distance / o.approach_step > kMaxApproachSteps)
+    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_step = " +
+                                             std::to_string(o.approach_step) + " m gives more than " +
+                                             std::to_string(kMaxApproachSteps) + " steps over approach_distance " +
+                                             std::to_string(o.approach_distance) + " m");
   check(o.contact_clearance, "contact_clearance", false);
   if (o.max_pairs < 0)
     throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option max_pairs must be >= 0");

@@ -326,7 +326,7 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   if (step == 0) step = std::clamp(0.5 * std::min(gripper.pads[0].height, gripper.pads[1].height), 0.002, 0.01);
   double half_diagonal = 0;
   for (const auto& pad : gripper.pads) half_diagonal = std::max(half_diagonal, 0.5 * std::hypot(pad.width, pad.height));
-  const Eigen::Vector3d up = Eigen::Vector3d(o.rank.scores.up[0], o.rank.scores.up[1], o.rank.scores.up[2]).normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d(o.rank.scores.up[0], o.rank.scores.up[1], o.rank.scores.up[2]).stableNormalized();
   Context c{map, mesh, gripper, collision, *object, contact, index, o, step,
             std::max(o.rank.scores.radius, half_diagonal + 0.002), up,
             o.ground ? (mesh.vertices * up).minCoeff() : -INFINITY};

@@ -6,12 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "base/error.hpp"
+#include "base/files.hpp"
 #include "base/json.hpp"
 #include "gripper/pad_faces.hpp"
 
@@ -89,14 +88,17 @@ namespace {
 
 using json::Json;
 
-Eigen::Vector3d vector3(const Json& v, const std::string& what, const std::string& source) {
+// Three finite numbers from the override file; a direction (not the zero vector) comes back unit.
+Eigen::Vector3d vector3(const Json& v, const std::string& what, const std::string& source, bool direction = false) {
   if (!v.is_array() || v.size() != 3) throw Error(TW_ERR_PARSE, source + ": " + what + " must be an array of 3 numbers");
   Eigen::Vector3d out;
   for (int k = 0; k < 3; ++k) {
     if (!v[k].is_number()) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold numbers");
     out[k] = v[k].get<double>();
   }
-  return out;
+  if (!out.allFinite()) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold finite numbers");
+  if (direction && !(out.stableNorm() > 1e-12)) throw Error(TW_ERR_PARSE, source + ": " + what + " is the zero vector");
+  return direction ? out.stableNormalized() : out;
 }
 
 double number(const Json& v, const std::string& what, const std::string& source) {
@@ -138,11 +140,7 @@ Override read_override(const std::string& urdf_path, const std::string& given, L
   }
   o.tag = "override " + o.path;
   if (o.path.empty()) return o;
-  std::ifstream in(o.path, std::ios::binary);
-  if (!in) throw Error(TW_ERR_IO, o.path + ": cannot open the gripper override file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  o.config = json::parse(ss.str(), o.path);
+  o.config = json::parse(read_regular_file(o.path, kMaxTextFileBytes), o.path);
   if (!o.config.is_object()) throw Error(TW_ERR_PARSE, o.path + ": the override file must hold a JSON object");
   static const char* known[] = {"closing_joint", "coupled_joints", "pad_links", "pads", "approach", "ignore_links", "keep_links"};
   for (const auto& [key, value] : o.config.items())
@@ -295,7 +293,7 @@ Fingers find_fingers(const Gripper& g, double q_lo, double q_hi) {
 // Step 2b: the approach axis, from the override or from the palm towards the fingers.
 void choose_approach(Gripper& g, const Override& o, const Fingers& f) {
   if (const auto* v = json::find(o.config, "approach")) {
-    g.approach = vector3(*v, "approach", o.path);
+    g.approach = vector3(*v, "approach", o.path, true);
     g.derivation.axes = o.tag;
   } else {
     g.approach = f.mean_mid - f.palm;
@@ -324,13 +322,13 @@ void read_pads(Gripper& g, const Override& o, const Json& pads) {
     for (const char* key : {"centre", "normal", "height_axis", "width", "height"})
       if (!json::find(p, key)) throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] needs \"" + key + "\"");
     pad.centre = vector3(p["centre"], "pads[].centre", src);
-    pad.normal = vector3(p["normal"], "pads[].normal", src).normalized();
-    Eigen::Vector3d h = vector3(p["height_axis"], "pads[].height_axis", src);
+    pad.normal = vector3(p["normal"], "pads[" + std::to_string(s) + "].normal", src, true);
+    const Eigen::Vector3d h = vector3(p["height_axis"], "pads[" + std::to_string(s) + "].height_axis", src, true);
     pad.height_axis = (h - h.dot(pad.normal) * pad.normal).normalized();
     pad.width_axis = pad.height_axis.cross(pad.normal);
     pad.width = number(p["width"], "pads[].width", src);
     pad.height = number(p["height"], "pads[].height", src);
-    if (!(pad.width >= 0 && pad.height >= 0) || !pad.centre.allFinite() || !pad.height_axis.allFinite())
+    if (!(pad.width >= 0 && pad.height >= 0 && std::isfinite(pad.width + pad.height) && pad.height_axis.allFinite()))
       throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] has a bad size or axis");
   }
   g.derivation.pads = o.tag;

@@ -219,7 +219,7 @@ ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, con
     throw Error(TW_ERR_INVALID_ARGUMENT, "score_maps: " + std::to_string(stiffness.size()) +
                                              " stiffness values for a mesh of " + std::to_string(nv) + " vertices");
   const SurfaceFeatures features = surface_features(mesh, o);
-  const Eigen::Vector3d up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]).normalized();
+  const Eigen::Vector3d up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]).stableNormalized();
   double h_min, h_max;
   height_range(mesh, up, h_min, h_max);
   ScoreMaps maps;

@@ -59,6 +59,11 @@ def mesh_and_thickness(spec: str, scale: float = 1.0, target_edge=None, thicknes
         if not target_edge > 0:
             raise ValueError(f"--target-edge must be positive, got {target_edge}")
         options["resolution"] = int(round(2 * math.pi * _BUILTIN_RADIUS[name] / target_edge))
+        from .. import shapes
+        if options["resolution"] > shapes.MAX_RESOLUTION:
+            raise ValueError(f"--target-edge {target_edge} is finer than the built-in {name} "
+                             f"supports (resolution {options['resolution']} > {shapes.MAX_RESOLUTION}, "
+                             f"about {2 * math.pi * _BUILTIN_RADIUS[name] / shapes.MAX_RESOLUTION * 1000:.2g} mm)")
     mesh, field = _shape(name, **options)
     return mesh, field if thickness is None else thickness
 

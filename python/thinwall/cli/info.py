@@ -2,11 +2,9 @@
 ``thinwall info --system``: the BLAS library, its kernel and threads, and a dgemm speed."""
 from __future__ import annotations
 
-import json
-
+from .._files import json_text
 from ..units import parse_quantity
-from ._common import BUILTIN_PREFIX, BUILTINS, finite, load_mesh
-
+from ._common import BUILTIN_PREFIX, BUILTINS, load_mesh
 
 
 def register(subparsers) -> None:
@@ -108,5 +106,5 @@ def run(args) -> int:
     else:
         mesh = load_mesh(args.mesh, args.scale, target, **options)
     info = summary(args.mesh, mesh)
-    print(json.dumps(finite(info), indent=2) if args.json else format_text(info))
+    print(json_text(info, indent=2) if args.json else format_text(info))
     return 0

@@ -98,6 +98,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from .. import StiffnessMap
+    if args.contacts == "gripper" and not args.gripper:
+        raise ValueError("--contacts gripper needs the gripper: give --gripper URDF")
     smap = StiffnessMap.load(args.map)
     keywords = score_keywords(args)
     planner = "gripper" if args.gripper else args.contacts

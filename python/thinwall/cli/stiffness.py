@@ -1,12 +1,12 @@
 """``thinwall stiffness MESH -o out.twmap``: the shell model of a mesh and its stiffness map."""
 from __future__ import annotations
 
-import json
 import math
 import time
 
 from ..units import parse_quantity
-from ._common import BUILTIN_PREFIX, BUILTINS, finite, mesh_and_thickness
+from .._files import write_json
+from ._common import BUILTIN_PREFIX, BUILTINS, mesh_and_thickness
 
 
 def register(subparsers) -> None:
@@ -90,7 +90,5 @@ def run(args) -> int:
         document = dict(summary, mesh=args.mesh, output=args.output, ply=args.ply,
                         model=model.info, provenance=smap.provenance,
                         seconds={"model": model_seconds, "map": map_seconds})
-        with open(args.json, "w", encoding="utf-8") as out:
-            json.dump(finite(document), out, indent=2)
-            out.write("\n")
+        write_json(args.json, document, indent=2)
     return 0

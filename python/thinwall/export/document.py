@@ -70,12 +70,10 @@ def grasps_document(grasps, gripper=None, mesh_file=None, scale=1.0, map_file=No
 
 
 def save_document(document: dict, path) -> None:
-    """Write a grasps document as JSON through a temporary file and a rename."""
-    from ._atomic import atomic_output
-    with atomic_output(path) as temporary:
-        with open(temporary, "w", encoding="utf-8") as out:
-            json.dump(_finite(document), out, indent=1)
-            out.write("\n")
+    """Write a grasps document as strict JSON through a temporary file and a rename (never
+    over a symlink, directory or special file)."""
+    from .._files import write_json
+    write_json(path, document)
 
 
 def load_document(path) -> dict:
