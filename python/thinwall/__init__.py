@@ -33,6 +33,11 @@ from .stiffness_map import StiffnessMap  # noqa: E402
 
 __all__ += ["StiffnessMap"]
 
+# nonlinear pinch curve (issue 14)
+from .pinch_curve import PinchCurve  # noqa: E402
+
+__all__ += ["PinchCurve"]
+
 # gripper, plugins, planner (issue 5)
 from .gripper import Gripper, plan, plugin_folders, plugins  # noqa: E402
 

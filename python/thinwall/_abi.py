@@ -14,11 +14,25 @@ from pathlib import Path
 
 from . import errors
 
-HEADER_VERSION = (0, 1, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
+HEADER_VERSION = (0, 2, 0)  # TW_VERSION_MAJOR/MINOR/PATCH of thinwall.h this table matches
 
 c_double_p = POINTER(c_double)
 c_int32_p = POINTER(c_int32)
 PROGRESS_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_double, c_char_p)
+
+
+class PinchCurveOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("partner", c_int32), ("force_max", c_double),
+                ("steps", c_int), ("follower", c_int), ("threads", c_int)]
+
+
+class PinchCurveInfo(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("vertex", c_int32), ("partner", c_int32),
+                ("points", c_int32), ("critical_kind", c_int32), ("critical_force", c_double),
+                ("critical_deflection", c_double), ("half_stiffness_deflection", c_double),
+                ("half_stiffness_force", c_double), ("linear_stiffness", c_double),
+                ("axis", c_double * 3), ("completed", c_int32), ("cutbacks", c_int32),
+                ("factorizations", c_int32)]
 
 
 class MeshOptions(ctypes.Structure):
@@ -194,6 +208,17 @@ _FUNCTIONS = [
     ("tw_model_solve_contacts", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p], _STATUS),
     ("tw_model_coupling", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p, c_double_p],
      _STATUS),
+    # ---- nonlinear pinch curve
+    ("tw_pinch_curve_options_default", [POINTER(PinchCurveOptions)], None),
+    ("tw_model_pinch_curve", [c_void_p, c_int32, POINTER(PinchCurveOptions), PROGRESS_FN, c_void_p,
+                              POINTER(c_void_p)], _STATUS),
+    ("tw_pinch_curve_release", [c_void_p], None),
+    ("tw_pinch_curve_get_info", [c_void_p, POINTER(PinchCurveInfo)], _STATUS),
+    ("tw_pinch_curve_force", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_deflection", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_closing", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_negative_pivots", [c_void_p, POINTER(c_int32_p)], _STATUS),
+    ("tw_pinch_curve_notes", [c_void_p, POINTER(c_char_p)], _STATUS),
     # ---- stiffness map
     ("tw_stiffness_options_default", [POINTER(StiffnessOptions)], None),
     ("tw_stiffness_map_compute", [c_void_p, POINTER(StiffnessOptions), PROGRESS_FN, c_void_p,

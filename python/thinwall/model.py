@@ -162,6 +162,15 @@ class Model:
         from .stiffness_map import StiffnessMap
         return StiffnessMap.compute(self, force=force, progress=progress, method=method)
 
+    def pinch_curve(self, vertex, partner=None, force_max=10.0, steps=20, follower=False,
+                    progress=False, threads=0):
+        """Geometrically nonlinear force-deflection curve of the paired pinch at ``vertex`` (a
+        :class:`thinwall.PinchCurve`): partner None = the model's antipode, -1 = single-point
+        load, else a vertex; force_max in newtons; limit points are passed and reported."""
+        from .pinch_curve import PinchCurve
+        return PinchCurve.compute(self, vertex, partner=partner, force_max=force_max, steps=steps,
+                                  follower=follower, progress=progress, threads=threads)
+
     def __repr__(self):
         i = self.info
         return (f"Model({i['vertices']} vertices, {i['dofs']} dofs, {self.material}, "

@@ -32,7 +32,7 @@ extern "C" {
 /*---- Version ---------------------------------------------------------------------------------*/
 
 #define TW_VERSION_MAJOR 0
-#define TW_VERSION_MINOR 1
+#define TW_VERSION_MINOR 2
 #define TW_VERSION_PATCH 0
 /* The header's version as one number, MAJOR*10000 + MINOR*100 + PATCH. */
 #define TW_VERSION (TW_VERSION_MAJOR * 10000 + TW_VERSION_MINOR * 100 + TW_VERSION_PATCH)
@@ -314,6 +314,59 @@ TW_API tw_status tw_stiffness_map_flags(tw_stiffness_map map, const int32_t** ou
 TW_API tw_status tw_stiffness_map_compliance(tw_stiffness_map map, const double** out);
 /* Provenance as a JSON object (mesh hash, material, thickness, fixture, options, version). */
 TW_API tw_status tw_stiffness_map_provenance(tw_stiffness_map map, const char** json);
+
+/*---- Nonlinear pinch curve (issue 14) --------------------------------------------------------*/
+
+typedef struct tw_pinch_curve_s* tw_pinch_curve;
+
+/* The first critical point on a pinch curve, from the inertia of the tangent. */
+typedef enum tw_critical_kind {
+  TW_CRITICAL_NONE = 0,
+  TW_CRITICAL_LIMIT = 1,       /* the load passes a maximum (snap-through) */
+  TW_CRITICAL_BIFURCATION = 2  /* a negative pivot appears while the load still rises (buckling) */
+} tw_critical_kind;
+
+typedef struct tw_pinch_curve_options {
+  size_t struct_size;
+  int32_t partner;   /* -2: the model's antipode of the vertex; -1: single-point load; else a vertex */
+  double force_max;  /* N; 10 */
+  int steps;         /* first step force_max / steps, adaptive after; 20 */
+  int follower;      /* non-zero: the forces turn with the surface normals; 0 */
+  int threads;       /* 0 = all cores */
+} tw_pinch_curve_options;
+
+typedef struct tw_pinch_curve_info {
+  size_t struct_size;
+  int32_t vertex, partner, points;   /* points: length of each curve view */
+  int32_t critical_kind;             /* tw_critical_kind */
+  double critical_force, critical_deflection;        /* N, m (|u_x|) */
+  double half_stiffness_deflection, half_stiffness_force; /* tangent fell to half; -1 never */
+  double linear_stiffness;           /* F / |u_x| of the linear model: the map's s(x), N/m */
+  double axis[3];                    /* closing axis: towards the partner, or -n_x */
+  int32_t completed;                 /* 1 when the curve reached force_max */
+  int32_t cutbacks, factorizations;
+} tw_pinch_curve_info;
+
+/* Fill pinch-curve options with the defaults above. */
+TW_API void tw_pinch_curve_options_default(tw_pinch_curve_options* options);
+/* Geometrically nonlinear (EICR shell, arc-length) force-deflection curve of the paired pinch at
+ * a vertex on the model's mesh, fixture and thickness; limit points are passed and reported. */
+TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_pinch_curve_options* options,
+                                      tw_progress_fn progress, void* user, tw_pinch_curve* out);
+/* Free a pinch curve (NULL is allowed). */
+TW_API void tw_pinch_curve_release(tw_pinch_curve curve);
+/* Summary of the curve; info->struct_size must be set by the caller. */
+TW_API tw_status tw_pinch_curve_get_info(tw_pinch_curve curve, tw_pinch_curve_info* info);
+/* View of the forces F of the curve's points (N), from 0. */
+TW_API tw_status tw_pinch_curve_force(tw_pinch_curve curve, const double** out);
+/* View of the deflections |u_x| of the curve's points (m). */
+TW_API tw_status tw_pinch_curve_deflection(tw_pinch_curve curve, const double** out);
+/* View of u_x along the closing axis at the curve's points (m). */
+TW_API tw_status tw_pinch_curve_closing(tw_pinch_curve curve, const double** out);
+/* View of the negative-pivot count of the tangent at the curve's points (-1: singular). */
+TW_API tw_status tw_pinch_curve_negative_pivots(tw_pinch_curve curve, const int32_t** out);
+/* Cut-backs and why the path stopped, one line each (empty when nothing happened). */
+TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out);
 
 /*---- Scores (issue 4) ------------------------------------------------------------------------*/
 

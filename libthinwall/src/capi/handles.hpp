@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fem/model.hpp"
+#include "fem/pinch_curve.hpp"
 #include "fem/stiffness_map.hpp"
 #include "grasp/grasp_set.hpp"
 #include "mesh/mesh.hpp"
@@ -38,4 +39,8 @@ struct tw_grasp_set_s {
   }
   tw::grasp::GraspSetPtr set;
   std::vector<std::vector<const char*>> joint_names;  // c_str() views for tw_grasp_set_joints
+};
+
+struct tw_pinch_curve_s {
+  tw::fem::PinchCurve curve;
 };

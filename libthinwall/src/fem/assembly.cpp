@@ -102,10 +102,8 @@ void fill_structure(int32_t nv, const Pattern& p, const DofNumbering& dofs, Lowe
 
 }  // namespace
 
-LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const std::vector<double>& thickness,
-                            const Isotropic& material, const DofNumbering& dofs, double pinned_diagonal,
-                            int threads) {
-  const int32_t nv = static_cast<int32_t>(vertices.rows());
+LowerCsc assemble_elements(int32_t nv, const Faces& faces, const DofNumbering& dofs, const ElementMatrix& element,
+                           double pinned_diagonal, int threads) {
   const Eigen::Index nf = faces.rows();
   const Pattern p = build_pattern(nv, faces, dofs);
   LowerCsc k;
@@ -154,11 +152,8 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
     const Eigen::Index count = std::min(chunk, nf - first);
     arena.execute([&] {
       tbb::parallel_for(Eigen::Index(0), count, [&](Eigen::Index e) {
-        const Eigen::Index f = first + e;
-        const double t = (thickness[faces(f, 0)] + thickness[faces(f, 1)] + thickness[faces(f, 2)]) / 3;
         try {
-          ke[e] = shell_triangle_stiffness(vertices.row(faces(f, 0)).transpose(), vertices.row(faces(f, 1)).transpose(),
-                                           vertices.row(faces(f, 2)).transpose(), t, material);
+          ke[e] = element(first + e);
           flat[e] = 0;
         } catch (const Error&) {
           flat[e] = 1;
@@ -198,6 +193,19 @@ LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const 
       if (dofs.equation[d] >= 0 && dofs.pinned[d]) k.values[k.colptr[dofs.equation[d]]] = pinned_diagonal;
   }
   return k;
+}
+
+LowerCsc assemble_stiffness(const Vertices& vertices, const Faces& faces, const std::vector<double>& thickness,
+                            const Isotropic& material, const DofNumbering& dofs, double pinned_diagonal,
+                            int threads) {
+  return assemble_elements(
+      static_cast<int32_t>(vertices.rows()), faces, dofs,
+      [&](Eigen::Index f) {
+        const double t = (thickness[faces(f, 0)] + thickness[faces(f, 1)] + thickness[faces(f, 2)]) / 3;
+        return shell_triangle_stiffness(vertices.row(faces(f, 0)).transpose(), vertices.row(faces(f, 1)).transpose(),
+                                        vertices.row(faces(f, 2)).transpose(), t, material);
+      },
+      pinned_diagonal, threads);
 }
 
 std::vector<double> area_load(const Vertices& vertices, const Faces& faces, const Eigen::Vector3d& traction) {

@@ -2,6 +2,7 @@
 // triangle, sorted rows), with constrained DOFs eliminated, and consistent surface loads.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,6 +24,15 @@ struct DofNumbering {
 
 // Numbers the DOFs of nv vertices; fixed (6 nv entries, or empty = none) marks eliminated DOFs.
 DofNumbering number_dofs(int32_t vertex_count, const std::vector<char>& fixed);
+
+// The 18x18 global matrix of face f (symmetric; its lower triangle is assembled). May throw
+// tw::Error for a face without area; the assembly then names the face.
+using ElementMatrix = std::function<Matrix18(Eigen::Index face)>;
+
+// Assembles element matrices over the faces into the lower triangle (pattern and pinned DOFs as
+// assemble_stiffness below). element is called from several threads at once.
+LowerCsc assemble_elements(int32_t vertex_count, const Faces& faces, const DofNumbering& dofs,
+                           const ElementMatrix& element, double pinned_diagonal = 1.0, int threads = 0);
 
 // Global stiffness of the shell over the mesh (faces as vertex triples, thickness per vertex,
 // each element taking the mean of its corners). Pinned DOFs get the diagonal pinned_diagonal

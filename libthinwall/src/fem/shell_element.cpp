@@ -135,21 +135,7 @@ Matrix9 andes_membrane_stiffness(const Corners2& xy, double thickness, const Iso
   return k;
 }
 
-Matrix18 shell_triangle_stiffness(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                  const Eigen::Vector3d& p2, double thickness, const Isotropic& material) {
-  const Eigen::Vector3d a = p1 - p0, b = p2 - p0;
-  const Eigen::Vector3d n = a.cross(b);
-  const double twice_area = n.norm();
-  if (!(twice_area > 1e-300 && twice_area > 1e-14 * a.squaredNorm()))
-    throw Error(TW_ERR_MESH, "shell element: a triangle has no area");
-  // Local frame: e1 along edge 0-1, e3 the triangle normal.
-  Matrix3 frame;  // rows e1 e2 e3
-  frame.row(0) = a.normalized();
-  frame.row(2) = n / twice_area;
-  frame.row(1) = frame.row(2).cross(frame.row(0));
-  Corners2 xy;
-  xy << 0, 0, frame.row(0).dot(a), 0, frame.row(0).dot(b), frame.row(1).dot(b);
-
+Matrix18 shell_triangle_local_stiffness(const Corners2& xy, double thickness, const Isotropic& material) {
   const Matrix9 km = andes_membrane_stiffness(xy, thickness, material, shell_drilling_beta0);
   const Matrix9 kb = dkt_bending_stiffness(xy, thickness, material);
   // Local DOFs per corner: u v w theta_x theta_y theta_z.
@@ -162,6 +148,30 @@ Matrix18 shell_triangle_stiffness(const Eigen::Vector3d& p0, const Eigen::Vector
           local(6 * i + membrane[a_], 6 * j + membrane[b_]) = km(3 * i + a_, 3 * j + b_);
           local(6 * i + bending[a_], 6 * j + bending[b_]) = kb(3 * i + a_, 3 * j + b_);
         }
+  return local;
+}
+
+Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                               Corners2* xy) {
+  const Eigen::Vector3d a = p1 - p0, b = p2 - p0;
+  const Eigen::Vector3d n = a.cross(b);
+  const double twice_area = n.norm();
+  if (!(twice_area > 1e-300 && twice_area > 1e-14 * a.squaredNorm()))
+    throw Error(TW_ERR_MESH, "shell element: a triangle has no area");
+  // Local frame: e1 along edge 0-1, e3 the triangle normal.
+  Matrix3 frame;  // rows e1 e2 e3
+  frame.row(0) = a.normalized();
+  frame.row(2) = n / twice_area;
+  frame.row(1) = frame.row(2).cross(frame.row(0));
+  if (xy) *xy << 0, 0, frame.row(0).dot(a), 0, frame.row(0).dot(b), frame.row(1).dot(b);
+  return frame;
+}
+
+Matrix18 shell_triangle_stiffness(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                  const Eigen::Vector3d& p2, double thickness, const Isotropic& material) {
+  Corners2 xy;
+  const Matrix3 frame = triangle_frame(p0, p1, p2, &xy);
+  const Matrix18 local = shell_triangle_local_stiffness(xy, thickness, material);
   // K_global = T^T K_local T with T = diag(frame, ..., frame), block by block.
   Matrix18 global;
   for (int i = 0; i < 6; ++i)

@@ -39,6 +39,16 @@ inline constexpr double shell_drilling_beta0 = 0.01;
 // corner rotations, which gives the drilling stiffness.
 Matrix9 andes_membrane_stiffness(const Corners2& xy, double thickness, const Isotropic& material, double beta0);
 
+// Local 18x18 stiffness (DOFs u v w theta_x theta_y theta_z per corner) of the triangle with
+// in-plane corners xy: ANDES membrane on u v theta_z, DKT bending on w theta_x theta_y.
+Matrix18 shell_triangle_local_stiffness(const Corners2& xy, double thickness, const Isotropic& material);
+
+// Local frame of a triangle (rows e1 along edge 0-1, e2, e3 the unit normal); when xy is not null
+// it receives the corners in that frame with corner 0 at the origin. Throws TW_ERR_MESH when the
+// triangle has no area.
+Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                               Corners2* xy);
+
 // Global 18x18 stiffness of the flat triangle with corners p0 p1 p2 and uniform thickness.
 // Throws TW_ERR_MESH when the triangle has no area.
 Matrix18 shell_triangle_stiffness(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,

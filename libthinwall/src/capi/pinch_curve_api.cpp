@@ -1,0 +1,114 @@
+// tw_pinch_curve_*, tw_model_pinch_curve: argument checks and handle plumbing over fem/pinch_curve.
+#include <cstring>
+#include <string>
+
+#include "capi/guard.hpp"
+#include "capi/handles.hpp"
+
+namespace {
+
+using tw::capi::guard;
+using tw::capi::require;
+
+const tw::fem::PinchCurve& curve_of(tw_pinch_curve curve, const char* function) {
+  require(curve, function, "curve");
+  return curve->curve;
+}
+
+// Writes a view of one of the curve's arrays through out.
+template <class T, class Get>
+tw_status view(tw_pinch_curve curve, const T** out, const char* function, Get get) {
+  return guard([&] {
+    require(out, function, "out");
+    *out = nullptr;
+    *out = get(curve_of(curve, function)).data();
+  });
+}
+
+}  // namespace
+
+extern "C" {
+
+TW_API void tw_pinch_curve_options_default(tw_pinch_curve_options* o) {
+  if (!o) return;
+  std::memset(static_cast<void*>(o), 0, sizeof *o);
+  o->struct_size = sizeof *o;
+  o->partner = -2;
+  o->force_max = 10.0;
+  o->steps = 20;
+}
+
+TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_pinch_curve_options* options,
+                                      tw_progress_fn progress, void* user, tw_pinch_curve* out) {
+  return guard([&] {
+    const char* fn = "tw_model_pinch_curve";
+    require(out, fn, "out");
+    *out = nullptr;
+    require(model, fn, "model");
+    const tw_pinch_curve_options o = tw::capi::read_options(options, tw_pinch_curve_options_default, fn);
+    tw::capi::require_finite(o.force_max, fn, "options.force_max", true);
+    tw::fem::PinchCurveOptions po;
+    po.partner = o.partner;
+    po.force_max = o.force_max;
+    po.steps = o.steps;
+    po.follower = o.follower != 0;
+    po.threads = o.threads;
+    tw::report_progress(progress, user, 0.0, "pinch curve: starting");
+    tw::fem::PinchCurve curve = tw::fem::pinch_curve(
+        *model->model, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });
+    tw::report_progress(progress, user, 1.0, "pinch curve: done");
+    *out = new tw_pinch_curve_s{std::move(curve)};
+  });
+}
+
+TW_API void tw_pinch_curve_release(tw_pinch_curve curve) { delete curve; }
+
+TW_API tw_status tw_pinch_curve_get_info(tw_pinch_curve curve, tw_pinch_curve_info* info) {
+  return guard([&] {
+    const char* fn = "tw_pinch_curve_get_info";
+    const tw::fem::PinchCurve& c = curve_of(curve, fn);
+    tw_pinch_curve_info i{};
+    i.struct_size = sizeof i;
+    i.vertex = c.vertex;
+    i.partner = c.partner;
+    i.points = static_cast<int32_t>(c.force.size());
+    i.critical_kind = static_cast<int32_t>(c.critical);
+    i.critical_force = c.critical_force;
+    i.critical_deflection = c.critical_deflection;
+    i.half_stiffness_deflection = c.half_stiffness_deflection;
+    i.half_stiffness_force = c.half_stiffness_force;
+    i.linear_stiffness = c.linear_stiffness;
+    for (int k = 0; k < 3; ++k) i.axis[k] = c.axis[k];
+    i.completed = c.completed;
+    i.cutbacks = c.cutbacks;
+    i.factorizations = c.factorizations;
+    tw::capi::write_struct(i, info, fn);
+  });
+}
+
+TW_API tw_status tw_pinch_curve_force(tw_pinch_curve curve, const double** out) {
+  return view(curve, out, "tw_pinch_curve_force", [](const tw::fem::PinchCurve& c) -> const auto& { return c.force; });
+}
+
+TW_API tw_status tw_pinch_curve_deflection(tw_pinch_curve curve, const double** out) {
+  return view(curve, out, "tw_pinch_curve_deflection",
+              [](const tw::fem::PinchCurve& c) -> const auto& { return c.deflection; });
+}
+
+TW_API tw_status tw_pinch_curve_closing(tw_pinch_curve curve, const double** out) {
+  return view(curve, out, "tw_pinch_curve_closing", [](const tw::fem::PinchCurve& c) -> const auto& { return c.closing; });
+}
+
+TW_API tw_status tw_pinch_curve_negative_pivots(tw_pinch_curve curve, const int32_t** out) {
+  return view(curve, out, "tw_pinch_curve_negative_pivots",
+              [](const tw::fem::PinchCurve& c) -> const auto& { return c.negative_pivots; });
+}
+
+TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out) {
+  return guard([&] {
+    require(out, "tw_pinch_curve_notes", "out");
+    *out = curve_of(curve, "tw_pinch_curve_notes").notes.c_str();
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,98 @@
+// The nonlinear (corotational) shell over a mesh; see nonlinear_shell.hpp.
+#include "fem/nonlinear_shell.hpp"
+
+#include <string>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "error.hpp"
+
+namespace tw::fem {
+
+NonlinearShell::NonlinearShell(const Vertices& vertices, const Faces& faces, const std::vector<double>& thickness,
+                               const Isotropic& material, DofNumbering dofs, int threads)
+    : vertices_(vertices), faces_(faces), dofs_(std::move(dofs)), threads_(resolve_threads(threads)) {
+  if (!dofs_.pinned.empty())
+    throw Error(TW_ERR_INTERNAL, "nonlinear shell: pinned DOFs are not supported (eliminate them)");
+  elements_.resize(faces.rows());
+  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
+    const double t = (thickness[faces(f, 0)] + thickness[faces(f, 1)] + thickness[faces(f, 2)]) / 3;
+    try {
+      elements_[f] = corotational_triangle(vertices.row(faces(f, 0)).transpose(), vertices.row(faces(f, 1)).transpose(),
+                                           vertices.row(faces(f, 2)).transpose(), t, material);
+    } catch (const Error&) {
+      throw Error(TW_ERR_MESH, "nonlinear shell: face " + std::to_string(f) + " has no area");
+    }
+  }
+}
+
+ShellState NonlinearShell::initial_state() const {
+  ShellState s;
+  s.displacement.assign(vertices_.rows(), Eigen::Vector3d::Zero());
+  s.rotation.assign(vertices_.rows(), Eigen::Matrix3d::Identity());
+  return s;
+}
+
+Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tangent) const {
+  const Eigen::Index nf = faces_.rows();
+  std::vector<Vector18> forces(nf);
+  auto element = [&](Eigen::Index f, Matrix18* k) {
+    std::array<Eigen::Vector3d, 3> position;
+    std::array<Eigen::Matrix3d, 3> rotation;
+    for (int a = 0; a < 3; ++a) {
+      const int32_t v = faces_(f, a);
+      position[a] = vertices_.row(v).transpose() + state.displacement[v];
+      rotation[a] = state.rotation[v];
+    }
+    forces[f] = corotational_response(elements_[f], position, rotation, k);
+  };
+  if (tangent) {
+    *tangent = assemble_elements(
+        static_cast<int32_t>(vertices_.rows()), faces_, dofs_,
+        [&](Eigen::Index f) {
+          Matrix18 k;
+          element(f, &k);
+          return Matrix18((k + k.transpose()) / 2);
+        },
+        1.0, threads_);
+  } else {
+    tbb::task_arena arena(threads_);
+    arena.execute([&] { tbb::parallel_for(Eigen::Index(0), nf, [&](Eigen::Index f) { element(f, nullptr); }); });
+  }
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(dofs_.count);
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int a = 0; a < 3; ++a)
+      for (int d = 0; d < 6; ++d) {
+        const int32_t eq = dofs_.equation[6 * faces_(f, a) + d];
+        if (eq >= 0) out[eq] += forces[f][6 * a + d];
+      }
+  return out;
+}
+
+void NonlinearShell::update(ShellState& state, const Eigen::VectorXd& increment) const {
+  for (size_t v = 0; v < state.displacement.size(); ++v) {
+    Eigen::Vector3d du = Eigen::Vector3d::Zero(), dw = Eigen::Vector3d::Zero();
+    for (int d = 0; d < 3; ++d) {
+      const int32_t eu = dofs_.equation[6 * v + d], ew = dofs_.equation[6 * v + 3 + d];
+      if (eu >= 0) du[d] = increment[eu];
+      if (ew >= 0) dw[d] = increment[ew];
+    }
+    state.displacement[v] += du;
+    if (dw.squaredNorm() > 0) state.rotation[v] = rotation_exp(dw) * state.rotation[v];
+  }
+}
+
+std::vector<double> NonlinearShell::full_displacement(const ShellState& state) const {
+  std::vector<double> out(6 * state.displacement.size());
+  for (size_t v = 0; v < state.displacement.size(); ++v) {
+    const Eigen::Vector3d w = rotation_log(state.rotation[v]);
+    for (int d = 0; d < 3; ++d) {
+      out[6 * v + d] = state.displacement[v][d];
+      out[6 * v + 3 + d] = w[d];
+    }
+  }
+  return out;
+}
+
+}  // namespace tw::fem

@@ -1,0 +1,234 @@
+// Newton-Raphson under load control and Crisfield's cylindrical arc length; see path_following.hpp.
+#include "fem/path_following.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "error.hpp"
+#include "fem/indefinite_factor.hpp"
+
+namespace tw::fem {
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0) {
+  char text[200];
+  std::snprintf(text, sizeof text, fmt, a, b, c);
+  return text;
+}
+
+class Tracer {
+ public:
+  Tracer(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& options, PathResult& result)
+      : shell_(shell), load_(load), o_(options), result_(result), load_norm_(load.norm()),
+        weight_(Eigen::VectorXd::Zero(shell.equations())) {
+    const DofNumbering& dofs = shell.dofs();
+    for (size_t d = 0; d < dofs.equation.size(); ++d)
+      if (dofs.equation[d] >= 0 && d % 6 < 3) weight_[dofs.equation[d]] = 1.0;  // translations only
+    shell_.evaluate(shell_.initial_state(), &tangent_);
+    factor_ = std::make_unique<IndefiniteFactor>(tangent_);
+  }
+
+  // Factors the tangent at a state; false when it is singular.
+  bool factor_at(const ShellState& state) {
+    shell_.evaluate(state, &tangent_);
+    ++result_.factorizations;
+    return factor_->factorize(tangent_);
+  }
+  int32_t negative_pivots() const { return factor_->negative_pivots(); }
+  // The reference load at a state.
+  Eigen::VectorXd load_at(const ShellState& state) const {
+    return o_.follower_load ? o_.follower_load(state) : load_;
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    Eigen::VectorXd x(b.size());
+    factor_->solve(b.data(), x.data());
+    return x;
+  }
+  double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return (a.array() * weight_.array() * b.array()).sum();
+  }
+
+  // One step from `from` (whose tangent is factored). Arc length when arc > 0 (cylindrical, radius
+  // arc, predictor sign from previous), else load control by dlambda. False when it fails.
+  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous, PathPoint& out,
+            Eigen::VectorXd& increment) {
+    const Eigen::VectorXd ut0 = solve(load_at(from.state));
+    if (arc > 0) {
+      const double sign = previous.size() && dot(previous, ut0) < 0 ? -1.0 : 1.0;
+      dlambda = sign * arc / std::sqrt(dot(ut0, ut0));
+    }
+    increment = dlambda * ut0;
+    out.state = from.state;
+    shell_.update(out.state, increment);
+    out.load = from.load + dlambda;
+    Eigen::VectorXd ut = ut0;
+    double previous_residual = std::numeric_limits<double>::infinity();
+    for (int it = 0; it <= o_.max_iterations; ++it) {
+      const Eigen::VectorXd reference = load_at(out.state);
+      const Eigen::VectorXd r = out.load * reference - shell_.evaluate(out.state, nullptr);
+      const double norm = r.norm();
+      if (!std::isfinite(norm)) return false;
+      if (norm <= o_.tolerance * std::max(std::abs(out.load), 1e-3 * o_.final_load) * load_norm_) {
+        out.iterations = it;
+        return true;
+      }
+      if (it == o_.max_iterations) return false;
+      if (o_.full_newton || (it > 0 && norm > 0.25 * previous_residual)) {
+        if (!factor_at(out.state)) return false;
+        ut = solve(reference);
+      }
+      previous_residual = norm;
+      const Eigen::VectorXd ur = solve(r);
+      double dl = 0;
+      if (arc > 0) {
+        const Eigen::VectorXd base = increment + ur;
+        const double a = dot(ut, ut), b = 2 * dot(ut, base), c = dot(base, base) - arc * arc;
+        const double disc = b * b - 4 * a * c;
+        if (!(disc >= 0)) return false;
+        const double r1 = (-b + std::sqrt(disc)) / (2 * a), r2 = (-b - std::sqrt(disc)) / (2 * a);
+        dl = dot(base + r1 * ut, increment) >= dot(base + r2 * ut, increment) ? r1 : r2;
+      }
+      const Eigen::VectorXd delta = ur + dl * ut;
+      increment += delta;
+      out.load += dl;
+      shell_.update(out.state, delta);
+    }
+    return false;
+  }
+
+ private:
+  const NonlinearShell& shell_;
+  const Eigen::VectorXd& load_;
+  const PathOptions& o_;
+  PathResult& result_;
+  double load_norm_;
+  Eigen::VectorXd weight_;
+  LowerCsc tangent_;
+  std::unique_ptr<IndefiniteFactor> factor_;
+};
+
+// Refines the first critical point: the load maximum for a limit point (parabola through the
+// points around the largest load, in the arc parameter), the mid-step for a bifurcation.
+void locate_critical(PathResult& r, const std::vector<double>& arc) {
+  const size_t i = r.critical_index;
+  const auto& p = r.points;
+  if (r.critical == CriticalKind::bifurcation || i + 1 >= p.size()) {
+    const size_t j = std::min(i + 1, p.size() - 1);
+    r.critical_load = (p[i].load + p[j].load) / 2;
+    r.critical_measure = (p[i].measure + p[j].measure) / 2;
+    return;
+  }
+  size_t k = i;
+  for (size_t m = i; m <= std::min(i + 2, p.size() - 1); ++m)
+    if (p[m].load > p[k].load) k = m;
+  if (k == 0) k = 1;
+  if (k + 1 >= p.size()) {
+    r.critical_load = p[k].load;
+    r.critical_measure = p[k].measure;
+    return;
+  }
+  // Lagrange parabola through (arc, load) and (arc, measure) at k-1, k, k+1.
+  const double s0 = arc[k - 1], s1 = arc[k], s2 = arc[k + 1];
+  auto fit = [&](double f0, double f1, double f2, double s) {
+    return f0 * (s - s1) * (s - s2) / ((s0 - s1) * (s0 - s2)) + f1 * (s - s0) * (s - s2) / ((s1 - s0) * (s1 - s2)) +
+           f2 * (s - s0) * (s - s1) / ((s2 - s0) * (s2 - s1));
+  };
+  const double d1 = (p[k].load - p[k - 1].load) / (s1 - s0), d2 = (p[k + 1].load - p[k].load) / (s2 - s1);
+  const double curvature = (d2 - d1) / ((s2 - s0) / 2);
+  double s = s1;
+  if (curvature < 0) s = std::clamp((s0 + s1) / 2 - d1 / curvature, s0, s2);
+  r.critical_load = std::max(p[k].load, fit(p[k - 1].load, p[k].load, p[k + 1].load, s));
+  r.critical_measure = fit(p[k - 1].measure, p[k].measure, p[k + 1].measure, s);
+}
+
+}  // namespace
+
+PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& o) {
+  if (load.size() != shell.equations() || !(load.norm() > 0) || !load.allFinite())
+    throw Error(TW_ERR_INVALID_ARGUMENT, "path following: the reference load must be finite, non-zero and of the shell's size");
+  if (!(o.first_increment > 0) || !(o.final_load > 0))
+    throw Error(TW_ERR_INVALID_ARGUMENT, "path following: first_increment and final_load must be positive");
+  PathResult r;
+  Tracer tracer(shell, load, o, r);
+  PathPoint start;
+  start.state = shell.initial_state();
+  start.measure = o.measure ? o.measure(start.state) : 0;
+  if (!tracer.factor_at(start.state))
+    throw Error(TW_ERR_SINGULAR, "path following: the initial tangent is singular (a mechanism)");
+  start.negative_pivots = tracer.negative_pivots();
+  r.points.push_back(std::move(start));
+  std::vector<double> arc{0.0};
+
+  const bool arc_control = o.control == PathControl::arc_length;
+  const Eigen::VectorXd first = tracer.solve(tracer.load_at(r.points.front().state));
+  r.initial_response = first;
+  const double arc0 = o.first_increment * std::sqrt(tracer.dot(first, first));
+  double size = arc_control ? arc0 : o.first_increment, limit = o.max_growth * size;
+  Eigen::VectorXd previous, increment;
+  size_t station = 0;
+  int failures = 0;
+  for (int n = 0; n < o.max_steps; ++n) {
+    const PathPoint& from = r.points.back();
+    if (from.load >= o.final_load * (1 - 1e-12) || from.measure > o.max_measure) {
+      r.completed = true;
+      break;
+    }
+    while (station < o.stations.size() && o.stations[station] <= from.load * (1 + 1e-12)) ++station;
+    double dlambda = arc_control ? 0 : std::min(size, o.final_load - from.load);
+    if (!arc_control && station < o.stations.size()) dlambda = std::min(dlambda, o.stations[station] - from.load);
+    double radius = arc_control ? size : 0;
+    // An arc-length step that would pass final_load on a rising branch lands on it by load control.
+    if (arc_control && previous.size()) {
+      const Eigen::VectorXd ut = tracer.solve(tracer.load_at(from.state));
+      const double predicted = from.load + (tracer.dot(previous, ut) < 0 ? -1 : 1) * size / std::sqrt(tracer.dot(ut, ut));
+      if (predicted > o.final_load) {
+        radius = 0;
+        dlambda = o.final_load - from.load;
+      }
+    }
+    PathPoint next;
+    if (!tracer.step(from, radius, dlambda, previous, next, increment)) {
+      ++r.cutbacks;
+      r.notes.push_back(format("step from load %.6g did not converge; cut back to %.3g of its size", from.load, 0.5));
+      size *= 0.5;
+      if (++failures > o.max_cutbacks) {
+        r.notes.push_back(format("gave up at load %.6g after %.0f cut-backs", from.load, failures));
+        break;
+      }
+      if (!tracer.factor_at(from.state)) break;  // restore the start's tangent
+      continue;
+    }
+    failures = 0;
+    next.measure = o.measure ? o.measure(next.state) : 0;
+    const bool regular = tracer.factor_at(next.state);
+    next.negative_pivots = regular ? tracer.negative_pivots() : -1;
+    arc.push_back(arc.back() + std::sqrt(tracer.dot(increment, increment)));
+    previous = increment;
+    r.points.push_back(std::move(next));
+    const PathPoint& last = r.points.back();
+    if (r.critical == CriticalKind::none && last.negative_pivots != r.points.front().negative_pivots) {
+      r.critical_index = r.points.size() - 2;
+      // Past a limit point the load-direction tangent turns against the path; past a
+      // bifurcation on the primary path it does not.
+      const Eigen::VectorXd ut = tracer.solve(tracer.load_at(last.state));
+      r.critical = regular && tracer.dot(previous, ut) >= 0 ? CriticalKind::bifurcation : CriticalKind::limit;
+    }
+    if (!regular) {
+      r.notes.push_back(format("the tangent is singular at load %.6g; stopped there", last.load));
+      break;
+    }
+    const double grow = std::clamp(std::sqrt(double(o.desired_iterations) / std::max(last.iterations, 1)), 0.5, 2.0);
+    size = std::min(size * grow, limit);
+    if (o.progress) o.progress(std::clamp(std::max(last.load / o.final_load, double(n + 1) / o.max_steps), 0.0, 1.0));
+  }
+  const PathPoint& end = r.points.back();
+  if (end.load >= o.final_load * (1 - 1e-12) || end.measure > o.max_measure) r.completed = true;
+  if (!r.completed && r.notes.empty()) r.notes.push_back(format("stopped after %.0f steps at load %.6g", o.max_steps, r.points.back().load));
+  if (r.critical != CriticalKind::none) locate_critical(r, arc);
+  return r;
+}
+
+}  // namespace tw::fem

@@ -1,0 +1,138 @@
+// Geometrically nonlinear shell benchmarks of Sze, Liu & Lo (2004), "Popular benchmark problems
+// for geometric nonlinear analysis of shells", Finite Elements in Analysis and Design 40,
+// 1551-1569, with the EICR shell (fem/corotational.hpp) and the path follower
+// (fem/path_following.hpp). Each test states the reference and its tolerance.
+#include <cmath>
+#include <cstdio>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "fem/path_following.hpp"
+#include "shell_benchmarks.hpp"
+
+namespace {
+
+using tw::fem::PathControl;
+using tw::fem::PathOptions;
+using tw::fem::PathResult;
+
+// A flat nx x ny strip [0, length] x [0, width], cells split along a diagonal.
+tw_bench::ShellProblem strip(int nx, int ny, double length, double width) {
+  tw_bench::ShellProblem p;
+  p.n = nx;
+  const int cols = nx + 1;
+  p.vertices.resize(cols * (ny + 1), 3);
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) p.vertices.row(j * cols + i) << length * i / nx, width * j / ny, 0;
+  p.faces.resize(2 * nx * ny, 3);
+  int f = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * cols + i;
+      p.faces.row(f++) << a, a + 1, a + cols + 1;
+      p.faces.row(f++) << a, a + cols + 1, a + cols;
+    }
+  p.fixed.assign(6 * p.vertices.rows(), 0);
+  p.load.assign(6 * p.vertices.rows(), 0.0);
+  return p;
+}
+
+struct Solved {
+  PathResult path;
+  std::unique_ptr<tw::fem::NonlinearShell> shell;
+};
+
+Solved follow(const tw_bench::ShellProblem& p, const PathOptions& o) {
+  Solved s;
+  const int32_t nv = static_cast<int32_t>(p.vertices.rows());
+  s.shell = std::make_unique<tw::fem::NonlinearShell>(p.vertices, p.faces, std::vector<double>(nv, p.thickness),
+                                                       p.material, tw::fem::number_dofs(nv, p.fixed), 0);
+  s.path = tw::fem::follow_path(*s.shell, tw::fem::reduce_load(s.shell->dofs(), p.load), o);
+  for (const std::string& note : s.path.notes) std::printf("  note: %s\n", note.c_str());
+  return s;
+}
+
+TEST(NonlinearValidation, CantileverEndMoment16x1TipWithin2PercentOfLengthOfTheElastica) {
+  // Sze §3.2, Table 3a: L 12, b 1, h 0.1, E 1.2e6, nu 0, M_max = 2 pi E I / L.
+  const double length = 12, width = 1, h = 0.1, e = 1.2e6;
+  tw_bench::ShellProblem p = strip(16, 1, length, width);
+  p.thickness = h;
+  p.material = {e, 0.0};
+  const double m_max = 2 * M_PI * e * (width * h * h * h / 12) / length;
+  for (int v = 0; v < p.vertices.rows(); ++v) {
+    if (p.vertices(v, 0) == 0)
+      for (int d = 0; d < 6; ++d) p.fixed[6 * v + d] = 1;
+    if (p.vertices(v, 0) == length) p.load[6 * v + 4] = -m_max / 2;  // about -y: the tip curls up
+  }
+  PathOptions o;
+  o.control = PathControl::load;
+  o.first_increment = 0.05;
+  o.stations = {0.25, 0.5, 1.0};
+  o.max_growth = 1.0;
+  const Solved s = follow(p, o);
+  ASSERT_TRUE(s.path.completed);
+  const int tip = 16;  // (L, 0)
+  struct Row { double load, minus_u, w; };
+  const Row table[] = {{0.25, 4.361, 7.639}, {0.5, 12.000, 7.639}, {1.0, 12.000, 0.000}};
+  for (const Row& row : table) {
+    const tw::fem::PathPoint* at = nullptr;
+    for (const auto& point : s.path.points)
+      if (std::abs(point.load - row.load) < 1e-9) at = &point;
+    ASSERT_NE(at, nullptr) << "no point at M/M_max " << row.load;
+    const double minus_u = -at->state.displacement[tip].x(), w = at->state.displacement[tip].z();
+    std::printf("  M/M_max %.2f: -U %.4f (ref %.3f), W %.4f (ref %.3f)\n", row.load, minus_u, row.minus_u, w, row.w);
+    EXPECT_NEAR(minus_u, row.minus_u, 0.02 * length);
+    EXPECT_NEAR(w, row.w, 0.02 * length);
+  }
+}
+
+// Hinged cylindrical roof (Sze §3.8, Table 9a) on an n x n full-roof grid.
+tw_bench::ShellProblem hinged_roof(int n, int32_t& centre) {
+  const double radius = 2540, half_length = 254, half_angle = 0.1;
+  tw_bench::ShellProblem p = tw_bench::grid(n, [&](double s, double t) {
+    const double phi = half_angle * (2 * t - 1);
+    return Eigen::Vector3d(half_length * (2 * s - 1), radius * std::sin(phi), radius * std::cos(phi) - radius);
+  });
+  p.thickness = 12.7;
+  p.material = {3102.75, 0.3};
+  p.fix([&](int, int j) { return j == 0 || j == n; }, {tw_bench::UX, tw_bench::UY, tw_bench::UZ});
+  centre = p.at(n / 2, n / 2);
+  p.force(n / 2, n / 2, Eigen::Vector3d(0, 0, -3000));
+  return p;
+}
+
+TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Percent) {
+  // Upper limit P/P_max 0.7421 at -W_C 11.293, lower limit 0.1729 at -W_C 19.852 (P_max 3000).
+  int32_t centre = 0;
+  const tw_bench::ShellProblem p = hinged_roof(24, centre);
+  PathOptions o;
+  o.control = PathControl::arc_length;
+  o.first_increment = 0.05;
+  o.max_growth = 1.5;
+  o.max_steps = 200;
+  o.final_load = 1.0;
+  o.max_measure = 28;
+  o.measure = [centre](const tw::fem::ShellState& s) { return -s.displacement[centre].z(); };
+  const Solved s = follow(p, o);
+  const auto& pts = s.path.points;
+  size_t top = 0;
+  for (size_t i = 0; i < pts.size() && pts[i].measure < 15; ++i)
+    if (pts[i].load > pts[top].load) top = i;
+  size_t bottom = top;
+  for (size_t i = top; i < pts.size() && pts[i].measure < 25; ++i)
+    if (pts[i].load < pts[bottom].load) bottom = i;
+  std::printf("  %zu points, %d factorizations, %d cut-backs\n", pts.size(), s.path.factorizations, s.path.cutbacks);
+  std::printf("  upper limit: load %.4f at -W_C %.3f (ref 0.7421, 11.293); critical point %s at %.4f, %.3f\n",
+              pts[top].load, pts[top].measure, s.path.critical == tw::fem::CriticalKind::limit ? "limit" : "other",
+              s.path.critical_load, s.path.critical_measure);
+  std::printf("  lower limit: load %.4f at -W_C %.3f (ref 0.1729, 19.852); end load %.4f at %.3f\n",
+              pts[bottom].load, pts[bottom].measure, pts.back().load, pts.back().measure);
+  EXPECT_EQ(s.path.critical, tw::fem::CriticalKind::limit);
+  EXPECT_NEAR(s.path.critical_load, 0.7421, 0.03 * 0.7421);
+  EXPECT_NEAR(pts[bottom].load, 0.1729, 0.03 * 0.1729);
+  EXPECT_GT(pts.back().measure, 25.0) << "the path must pass the lower limit and stiffen again";
+  EXPECT_GT(pts.back().load, pts[bottom].load);
+}
+
+}  // namespace

@@ -1,0 +1,91 @@
+"""thinwall.PinchCurve (tw_model_pinch_curve): the small-load slope equals the linear map's s(x)
+to 1e-6, refusals of bad input, cancellation, and the containers of issue 14 (plain and banded
+cup rims, bottle mid-body), whose curves the test prints."""
+import numpy as np
+import pytest
+
+import thinwall
+from thinwall import shapes
+from thinwall.model import Model
+
+DELTA_MAX = 5e-3  # the paper's delta_max, m
+
+
+@pytest.fixture(scope="module")
+def cylinder_model():
+    mesh, thickness = shapes.cylinder(resolution=24)
+    return Model(mesh, thickness=thickness)
+
+
+def _mid_vertex(model, height):
+    """A paired vertex on the wall nearest the given height."""
+    v = np.asarray(model.mesh.vertices)
+    n = np.asarray(model.mesh.normals)
+    wall = np.abs(n[:, 2]) < 0.2
+    candidates = np.where(wall)[0]
+    return int(candidates[np.argmin(np.abs(v[candidates, 2] - height))])
+
+
+def test_small_load_slope_equals_the_linear_map_stiffness_to_1e_6(cylinder_model):
+    smap = cylinder_model.stiffness_map(force=10.0)
+    x = _mid_vertex(cylinder_model, 0.05)
+    curve = cylinder_model.pinch_curve(x, force_max=1e-6, steps=1)
+    assert curve.completed
+    assert curve.linear_stiffness == pytest.approx(smap.stiffness[x], rel=1e-9)
+    slope = curve.force[-1] / curve.deflection[-1]
+    assert abs(slope / smap.stiffness[x] - 1) < 1e-6, (slope, smap.stiffness[x])
+
+
+def test_bad_input_is_refused_with_a_clear_error(cylinder_model):
+    nv = cylinder_model.mesh.vertex_count
+    with pytest.raises(thinwall.InvalidArgumentError, match="vertex"):
+        cylinder_model.pinch_curve(nv)
+    with pytest.raises(thinwall.InvalidArgumentError, match="force_max"):
+        cylinder_model.pinch_curve(0, force_max=-1.0)
+    with pytest.raises(thinwall.InvalidArgumentError, match="partner"):
+        cylinder_model.pinch_curve(_mid_vertex(cylinder_model, 0.05), partner=nv + 3)
+    clamped = int(np.argmin(np.asarray(cylinder_model.mesh.vertices)[:, 2]))
+    with pytest.raises(thinwall.InvalidArgumentError, match="clamped"):
+        cylinder_model.pinch_curve(clamped)
+
+
+def test_a_progress_callback_cancels(cylinder_model):
+    with pytest.raises(thinwall.CancelledError):
+        cylinder_model.pinch_curve(_mid_vertex(cylinder_model, 0.05), progress=lambda f, s: f > 0.2)
+
+
+def _print_curve(name, curve):
+    print(f"\n{name}: vertex {curve.vertex}, linear s(x) {curve.linear_stiffness:.1f} N/m, "
+          f"critical {curve.critical} at {curve.critical_force} N, half stiffness at "
+          f"{curve.half_stiffness_force} N / {curve.half_stiffness_deflection} m, "
+          f"{curve.factorizations} factorizations, {curve.cutbacks} cut-backs")
+    for f, d in zip(curve.force, curve.deflection):
+        print(f"  F {f:7.3f} N  |u_x| {1e3 * d:7.3f} mm  linear {1e3 * f / curve.linear_stiffness:7.3f} mm")
+
+
+def test_validation_containers_plain_cup_rim_softens_banded_does_not_bottle_stiffens_or_limits():
+    """Issue 14: the plain cup's rim shows a limit point or a halved tangent below 10 N, the
+    banded cup's rim neither; the bottle's mid-body stiffens or reaches a limit before delta_max."""
+    rims = {}
+    for rim in ("none", "band"):
+        mesh, thickness = shapes.cup(rim=rim, resolution=32)
+        model = Model(mesh, thickness=thickness)
+        x = _mid_vertex(model, 0.1 - 0.003)
+        curve = model.pinch_curve(x, force_max=10.0, steps=20)
+        _print_curve(f"cup ({rim}) rim", curve)
+        rims[rim] = curve
+    plain, band = rims["none"], rims["band"]
+    assert (plain.critical is not None and plain.critical_force < 10) or \
+        (plain.half_stiffness_force is not None and plain.half_stiffness_force < 10)
+    assert band.critical is None or band.critical_force >= 10
+    assert band.half_stiffness_force is None or band.half_stiffness_force >= 10
+
+    mesh, thickness = shapes.bottle(resolution=32)
+    model = Model(mesh, thickness=thickness)
+    x = _mid_vertex(model, 0.2 * 0.35)
+    curve = model.pinch_curve(x, force_max=20.0, steps=20)
+    _print_curve("bottle mid-body", curve)
+    within = curve.deflection <= DELTA_MAX
+    secant = curve.force[1:][within[1:]] / curve.deflection[1:][within[1:]]
+    limit_before = curve.critical is not None and curve.critical_deflection <= DELTA_MAX
+    assert limit_before or secant.max() > curve.linear_stiffness
