@@ -70,7 +70,12 @@ TEST(NonlinearValidation, CantileverEndMoment16x1TipWithin2PercentOfLengthOfTheE
   o.first_increment = 0.05;
   o.stations = {0.25, 0.5, 1.0};
   o.max_growth = 1.0;
+  o.max_steps = 200;
+  o.desired_iterations = 6;
+  o.tolerance = 1e-5;  // residual relative to the end moment; far below the 2 % of L checked
   const Solved s = follow(p, o);
+  std::printf("  %zu points, %d factorizations, %d cut-backs\n", s.path.points.size(), s.path.factorizations,
+              s.path.cutbacks);
   ASSERT_TRUE(s.path.completed);
   const int tip = 16;  // (L, 0)
   struct Row { double load, minus_u, w; };

@@ -34,7 +34,8 @@ ShellState NonlinearShell::initial_state() const {
   return s;
 }
 
-Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tangent) const {
+Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tangent,
+                                         std::vector<Matrix18>* element_tangents) const {
   const Eigen::Index nf = faces_.rows();
   std::vector<Vector18> forces(nf);
   auto element = [&](Eigen::Index f, Matrix18* k) {
@@ -47,12 +48,14 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
     }
     forces[f] = corotational_response(elements_[f], position, rotation, k);
   };
+  if (element_tangents) element_tangents->resize(nf);
   if (tangent) {
     *tangent = assemble_elements(
         static_cast<int32_t>(vertices_.rows()), faces_, dofs_,
         [&](Eigen::Index f) {
           Matrix18 k;
           element(f, &k);
+          if (element_tangents) (*element_tangents)[f] = k;
           return Matrix18((k + k.transpose()) / 2);
         },
         1.0, threads_);
@@ -67,6 +70,23 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
         const int32_t eq = dofs_.equation[6 * faces_(f, a) + d];
         if (eq >= 0) out[eq] += forces[f][6 * a + d];
       }
+  return out;
+}
+
+Eigen::VectorXd NonlinearShell::multiply(const std::vector<Matrix18>& element_tangents, const Eigen::VectorXd& x) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(dofs_.count);
+  for (Eigen::Index f = 0; f < faces_.rows(); ++f) {
+    int32_t eq[18];
+    Vector18 xe;
+    for (int a = 0; a < 3; ++a)
+      for (int d = 0; d < 6; ++d) {
+        eq[6 * a + d] = dofs_.equation[6 * faces_(f, a) + d];
+        xe[6 * a + d] = eq[6 * a + d] >= 0 ? x[eq[6 * a + d]] : 0.0;
+      }
+    const Vector18 ye = element_tangents[f] * xe;
+    for (int i = 0; i < 18; ++i)
+      if (eq[i] >= 0) out[eq[i]] += ye[i];
+  }
   return out;
 }
 

@@ -28,8 +28,12 @@ class NonlinearShell {
   // The undeformed state.
   ShellState initial_state() const;
   // Internal force in the reduced equations; the symmetric part of the tangent when not null
-  // (its pattern is the same for every state).
-  Eigen::VectorXd evaluate(const ShellState& state, LowerCsc* tangent) const;
+  // (its pattern is the same for every state), and the full (unsymmetric) element tangents
+  // when element_tangents is not null as well.
+  Eigen::VectorXd evaluate(const ShellState& state, LowerCsc* tangent,
+                           std::vector<Matrix18>* element_tangents = nullptr) const;
+  // K x in the reduced equations for element tangents of evaluate.
+  Eigen::VectorXd multiply(const std::vector<Matrix18>& element_tangents, const Eigen::VectorXd& x) const;
   // Adds a reduced increment: translations add, rotations compose as exp([dw]x) R.
   void update(ShellState& state, const Eigen::VectorXd& increment) const;
   // The full displacement vector (6 nv; rotations as rotation vectors) of a state.

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <memory>
 
+#include <Eigen/Dense>
+
 #include "error.hpp"
 #include "fem/indefinite_factor.hpp"
 
@@ -32,7 +34,7 @@ class Tracer {
 
   // Factors the tangent at a state; false when it is singular.
   bool factor_at(const ShellState& state) {
-    shell_.evaluate(state, &tangent_);
+    shell_.evaluate(state, &tangent_, o_.unsymmetric_iterations > 0 ? &element_tangents_ : nullptr);
     ++result_.factorizations;
     return factor_->factorize(tangent_);
   }
@@ -42,9 +44,49 @@ class Tracer {
     return o_.follower_load ? o_.follower_load(state) : load_;
   }
 
+  // x = K^-1 b for the full (unsymmetric) consistent tangent: GMRES preconditioned by the
+  // factor of its symmetric part (which alone is the answer without element tangents).
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
     Eigen::VectorXd x(b.size());
     factor_->solve(b.data(), x.data());
+    const int m = o_.unsymmetric_iterations;
+    if (m <= 0 || element_tangents_.empty()) return x;
+    const double beta = b.norm();
+    if (!(beta > 0)) return x;
+    std::vector<Eigen::VectorXd> v{b / beta}, z;
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m + 1, m);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(m + 1), cs(m), sn(m);
+    g[0] = beta;
+    int used = 0;
+    for (int j = 0; j < m; ++j) {
+      z.emplace_back(b.size());
+      factor_->solve(v[j].data(), z[j].data());
+      Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
+      for (int i = 0; i <= j; ++i) {
+        h(i, j) = w.dot(v[i]);
+        w -= h(i, j) * v[i];
+      }
+      const double w_norm = w.norm();
+      h(j + 1, j) = w_norm;
+      for (int i = 0; i < j; ++i) {  // earlier Givens rotations
+        const double t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
+        h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
+        h(i, j) = t;
+      }
+      const double r = std::hypot(h(j, j), h(j + 1, j));
+      cs[j] = h(j, j) / r;
+      sn[j] = h(j + 1, j) / r;
+      h(j, j) = r;
+      h(j + 1, j) = 0;
+      g[j + 1] = -sn[j] * g[j];
+      g[j] *= cs[j];
+      used = j + 1;
+      if (std::abs(g[j + 1]) <= 1e-12 * beta || !(w_norm > 0)) break;
+      v.push_back(w / w_norm);
+    }
+    const Eigen::VectorXd y = h.topLeftCorner(used, used).triangularView<Eigen::Upper>().solve(g.head(used));
+    x.setZero();
+    for (int j = 0; j < used; ++j) x += y[j] * z[j];
     return x;
   }
   double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -107,6 +149,7 @@ class Tracer {
   double load_norm_;
   Eigen::VectorXd weight_;
   LowerCsc tangent_;
+  std::vector<Matrix18> element_tangents_;
   std::unique_ptr<IndefiniteFactor> factor_;
 };
 

@@ -36,6 +36,10 @@ struct PathOptions {
   // Full Newton (a new tangent every iteration) or modified Newton (the step's first tangent,
   // refreshed when the residual falls by less than a factor 4 in an iteration).
   bool full_newton = true;
+  // Solves use the full (unsymmetric) consistent tangent by at most this many GMRES iterations
+  // preconditioned with the symmetric part's LDL^T, which restores Newton's quadratic
+  // convergence under moments; 0 = the symmetric part alone.
+  int unsymmetric_iterations = 20;
   // Stop when the measure (below) exceeds this.
   double max_measure = std::numeric_limits<double>::infinity();
   // A scalar of the state recorded at every point and compared with max_measure (optional).
