@@ -18,7 +18,7 @@ using tw::fem::Matrix18;
 using tw::fem::Vector18;
 
 struct RandomState {
-  std::array<Eigen::Vector3d, 3> position;
+  std::array<Eigen::Vector3d, 3> position;  // corner displacements
   std::array<Eigen::Matrix3d, 3> rotation;
 };
 
@@ -34,7 +34,7 @@ RandomState random_state(std::mt19937& rng, tw::fem::CorotationalTriangle& eleme
   RandomState s;
   const Eigen::Vector3d p[3] = {p0, p1, p2};
   for (int a = 0; a < 3; ++a) {
-    s.position[a] = rigid * (p[a] + shift * vec());
+    s.position[a] = rigid * (p[a] + shift * vec()) - p[a];  // displacement
     s.rotation[a] = rigid * tw::fem::rotation_exp(angle * vec().normalized());
   }
   return s;

@@ -13,7 +13,7 @@ DELTA_MAX = 5e-3  # the paper's delta_max, m
 
 @pytest.fixture(scope="module")
 def cylinder_model():
-    mesh, thickness = shapes.cylinder(resolution=24)
+    mesh, thickness = shapes.cylinder(resolution=32)
     return Model(mesh, thickness=thickness)
 
 
@@ -27,13 +27,18 @@ def _mid_vertex(model, height):
 
 
 def test_small_load_slope_equals_the_linear_map_stiffness_to_1e_6(cylinder_model):
+    """The secant F / |u_x| of the nonlinear curve at F and 2F (1 mN, 2 mN) extrapolated to F = 0
+    (Richardson: the first-order nonlinear term cancels) equals the map's s(x) to 1e-6."""
     smap = cylinder_model.stiffness_map(force=10.0)
     x = _mid_vertex(cylinder_model, 0.05)
-    curve = cylinder_model.pinch_curve(x, force_max=1e-6, steps=1)
-    assert curve.completed
-    assert curve.linear_stiffness == pytest.approx(smap.stiffness[x], rel=1e-9)
-    slope = curve.force[-1] / curve.deflection[-1]
-    assert abs(slope / smap.stiffness[x] - 1) < 1e-6, (slope, smap.stiffness[x])
+    secants = []
+    for force in (1e-3, 2e-3):
+        curve = cylinder_model.pinch_curve(x, force_max=force, steps=1)
+        assert curve.completed, curve.notes
+        assert curve.linear_stiffness == pytest.approx(smap.stiffness[x], rel=1e-9)
+        secants.append(curve.force[-1] / curve.deflection[-1])
+    slope = 2 * secants[0] - secants[1]
+    assert abs(slope / smap.stiffness[x] - 1) < 1e-6, (secants, smap.stiffness[x])
 
 
 def test_bad_input_is_refused_with_a_clear_error(cylinder_model):

@@ -136,25 +136,28 @@ CorotationalTriangle corotational_triangle(const Vector3& p0, const Vector3& p1,
   Corners2 xy;
   e.initial_frame = triangle_frame(p0, p1, p2, &xy);
   const Vector3 centre = (p0 + p1 + p2) / 3;
-  e.initial_local.col(0) = e.initial_frame * (p0 - centre);
-  e.initial_local.col(1) = e.initial_frame * (p1 - centre);
-  e.initial_local.col(2) = e.initial_frame * (p2 - centre);
+  for (int a = 0; a < 3; ++a) e.initial_offset.col(a) = (a == 0 ? p0 : a == 1 ? p1 : p2) - centre;
+  e.initial_corner << p0, p1, p2;
   e.local_stiffness = shell_triangle_local_stiffness(xy, thickness, material);
   return e;
 }
 
-Vector18 corotational_response(const CorotationalTriangle& element, const std::array<Vector3, 3>& position,
+Vector18 corotational_response(const CorotationalTriangle& element, const std::array<Vector3, 3>& displacement,
                                const std::array<Matrix3, 3>& rotation, Matrix18* tangent) {
-  const Matrix3 frame = triangle_frame(position[0], position[1], position[2], nullptr);
-  const Vector3 centre = (position[0] + position[1] + position[2]) / 3;
+  const Vector3 shift = (displacement[0] + displacement[1] + displacement[2]) / 3;
+  const Matrix3 frame = triangle_frame(element.initial_corner.col(0) + displacement[0],
+                                       element.initial_corner.col(1) + displacement[1],
+                                       element.initial_corner.col(2) + displacement[2], nullptr);
+  const Matrix3 frame_change = frame - element.initial_frame;
   Matrix3 local;
-  for (int a = 0; a < 3; ++a) local.col(a) = frame * (position[a] - centre);
-
-  // Deformational translations and rotations in the current frame.
+  // Deformational translations and rotations in the current frame:
+  // T (x_a - c) - T_0 (X_a - C) = (T - T_0)(X_a - C) + T (u_a - mean u).
   Vector18 deformation;
   std::array<Vector3, 3> theta;
   for (int a = 0; a < 3; ++a) {
-    deformation.segment<3>(6 * a) = local.col(a) - element.initial_local.col(a);
+    const Vector3 moved = frame * (displacement[a] - shift);
+    deformation.segment<3>(6 * a) = frame_change * element.initial_offset.col(a) + moved;
+    local.col(a) = frame * element.initial_offset.col(a) + moved;
     theta[a] = rotation_log(frame * rotation[a] * element.initial_frame.transpose());
     deformation.segment<3>(6 * a + 3) = theta[a];
   }

@@ -20,7 +20,8 @@ using Vector18 = Eigen::Matrix<double, 18, 1>;
 // What an element keeps from its initial geometry.
 struct CorotationalTriangle {
   Eigen::Matrix3d initial_frame;   // rows e1 e2 e3 of the initial triangle
-  Eigen::Matrix3d initial_local;   // column a: corner a in the initial frame, about the centroid
+  Eigen::Matrix3d initial_offset;  // column a: corner a minus the centroid, global
+  Eigen::Matrix3d initial_corner;  // column a: corner a, global
   Matrix18 local_stiffness;        // the linear element in its own frame
 };
 
@@ -29,9 +30,10 @@ CorotationalTriangle corotational_triangle(const Eigen::Vector3d& p0, const Eige
                                            const Eigen::Vector3d& p2, double thickness, const Isotropic& material);
 
 // Internal force (18, global: forces and moments conjugate to translations and spins, per corner)
-// at the current corner positions and nodal rotations; tangent (18x18, not symmetric away from
-// equilibrium) when not null.
-Vector18 corotational_response(const CorotationalTriangle& element, const std::array<Eigen::Vector3d, 3>& position,
+// at the current corner displacements and nodal rotations; tangent (18x18, not symmetric away
+// from equilibrium) when not null. The deformation is formed from the displacements, not from
+// differences of positions, so tiny loads keep their precision.
+Vector18 corotational_response(const CorotationalTriangle& element, const std::array<Eigen::Vector3d, 3>& displacement,
                                const std::array<Eigen::Matrix3d, 3>& rotation, Matrix18* tangent);
 
 // Rotation matrix exp([w]x) of a rotation vector w (Rodrigues).

@@ -39,11 +39,11 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
   const Eigen::Index nf = faces_.rows();
   std::vector<Vector18> forces(nf);
   auto element = [&](Eigen::Index f, Matrix18* k) {
-    std::array<Eigen::Vector3d, 3> position;
+    std::array<Eigen::Vector3d, 3> position;  // corner displacements
     std::array<Eigen::Matrix3d, 3> rotation;
     for (int a = 0; a < 3; ++a) {
       const int32_t v = faces_(f, a);
-      position[a] = vertices_.row(v).transpose() + state.displacement[v];
+      position[a] = state.displacement[v];
       rotation[a] = state.rotation[v];
     }
     forces[f] = corotational_response(elements_[f], position, rotation, k);

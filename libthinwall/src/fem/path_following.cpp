@@ -81,7 +81,7 @@ class Tracer {
       g[j + 1] = -sn[j] * g[j];
       g[j] *= cs[j];
       used = j + 1;
-      if (std::abs(g[j + 1]) <= 1e-12 * beta || !(w_norm > 0)) break;
+      if (std::abs(g[j + 1]) <= 1e-10 * beta || !(w_norm > 0)) break;
       v.push_back(w / w_norm);
     }
     const Eigen::VectorXd y = h.topLeftCorner(used, used).triangularView<Eigen::Upper>().solve(g.head(used));
@@ -137,6 +137,15 @@ class Tracer {
       increment += delta;
       out.load += dl;
       shell_.update(out.state, delta);
+      // At the round-off floor of the internal force (tiny loads) the correction vanishes first:
+      // converged when it is negligible and the residual is small.
+      double total = 0;  // |u|^2 of the state's translations
+      for (const Eigen::Vector3d& u : out.state.displacement) total += u.squaredNorm();
+      if (dot(delta, delta) <= 1e-14 * std::max(dot(increment, increment), total) &&
+          norm <= 1e-5 * std::max(std::abs(out.load), 1e-3 * o_.final_load) * load_norm_) {
+        out.iterations = it + 1;
+        return true;
+      }
     }
     return false;
   }
@@ -263,7 +272,10 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
       r.notes.push_back(format("the tangent is singular at load %.6g; stopped there", last.load));
       break;
     }
-    const double grow = std::clamp(std::sqrt(double(o.desired_iterations) / std::max(last.iterations, 1)), 0.5, 2.0);
+    double grow = std::clamp(std::sqrt(double(o.desired_iterations) / std::max(last.iterations, 1)), 0.5, 2.0);
+    const double load_step = std::abs(last.load - r.points[r.points.size() - 2].load);
+    if (arc_control && o.target_load_step > 0 && last.iterations <= o.desired_iterations && load_step > 0)
+      grow = std::max(grow, std::min(2.0, o.target_load_step / load_step));
     size = std::min(size * grow, limit);
     if (o.progress) o.progress(std::clamp(std::max(last.load / o.final_load, double(n + 1) / o.max_steps), 0.0, 1.0));
   }

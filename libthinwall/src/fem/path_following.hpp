@@ -29,6 +29,9 @@ struct PathOptions {
   int max_iterations = 15;
   int max_cutbacks = 8;
   int desired_iterations = 4;
+  // Arc length: when a converged step moved the load by less than this, the next arc grows
+  // (up to twice) towards it, so a stiffening path still advances in load; 0 = off.
+  double target_load_step = 0;
   // Largest step as a multiple of the first one.
   double max_growth = 4.0;
   // Converged when |residual| <= tolerance x max(|lambda|, 1e-3 final_load) |f|.

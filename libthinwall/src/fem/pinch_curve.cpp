@@ -97,9 +97,11 @@ PinchCurve pinch_curve(const Model& model, int32_t vertex, const PinchCurveOptio
   po.control = PathControl::arc_length;
   po.first_increment = 1.0 / o.steps;
   po.final_load = 1.0;
-  po.max_steps = 3 * o.steps + 10;
-  po.max_growth = 2.0;
-  po.tolerance = 1e-10;
+  po.max_steps = 5 * o.steps + 20;
+  po.max_growth = 16.0;  // a stiffening wall needs long arcs for the same force step
+  po.target_load_step = 1.0 / o.steps;
+  po.desired_iterations = 6;
+  po.tolerance = 1e-9;
   po.full_newton = false;
   po.measure = [vertex](const ShellState& s) { return s.displacement[vertex].norm(); };
   if (o.follower) po.follower_load = [&](const ShellState& s) { return load_at(&s); };
