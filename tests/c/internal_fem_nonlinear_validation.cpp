@@ -53,7 +53,7 @@ Solved follow(const tw_bench::ShellProblem& p, const PathOptions& o) {
   return s;
 }
 
-TEST(NonlinearValidation, CantileverEndMoment16x1TipWithin2PercentOfLengthOfTheElastica) {
+TEST(NonlinearValidation, CantileverEndMoment16x1TipWithin2PercentOfLengthOfTheElastica_validation) {
   // Sze §3.2, Table 3a: L 12, b 1, h 0.1, E 1.2e6, nu 0, M_max = 2 pi E I / L.
   const double length = 12, width = 1, h = 0.1, e = 1.2e6;
   tw_bench::ShellProblem p = strip(16, 1, length, width);
@@ -107,7 +107,7 @@ tw_bench::ShellProblem hinged_roof(int n, int32_t& centre) {
   return p;
 }
 
-TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Percent) {
+TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Percent_validation) {
   // Upper limit P/P_max 0.7421 at -W_C 11.293, lower limit 0.1729 at -W_C 19.852 (P_max 3000).
   int32_t centre = 0;
   const tw_bench::ShellProblem p = hinged_roof(24, centre);
