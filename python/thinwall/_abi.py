@@ -109,7 +109,14 @@ class Grasp(ctypes.Structure):
                 ("S_n_contact", c_double * 2), ("S_c_contact", c_double * 2),
                 ("overlap", c_double * 2), ("deformation", c_double), ("force", c_double),
                 ("force_min", c_double), ("force_max", c_double), ("feasible", c_int32),
-                ("vertex", c_int32 * 2), ("joint_count", c_int32)]
+                ("vertex", c_int32 * 2), ("joint_count", c_int32), ("nonlinear", c_int32),
+                ("buckles_below_grip_force", c_int32), ("limit_force", c_double),
+                ("force_max_linear", c_double)]
+
+
+class NonlinearWindowOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("top", c_int32), ("order", c_int), ("steps", c_int),
+                ("threads", c_int), ("scores", ScoreOptions)]
 
 
 # ---- gripper, plugins, planner (issue 5): structs
@@ -250,6 +257,10 @@ _FUNCTIONS = [
     ("tw_grasp_set_joints", [c_void_p, c_int32, c_int32_p, POINTER(POINTER(c_char_p)),
                              POINTER(c_double_p)], _STATUS),
     ("tw_grasp_set_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
+    ("tw_nonlinear_window_options_default", [POINTER(NonlinearWindowOptions)], None),
+    ("tw_grasp_set_nonlinear_window", [c_void_p, c_void_p, POINTER(NonlinearWindowOptions),
+                                       PROGRESS_FN, c_void_p, POINTER(c_void_p)], _STATUS),
+    ("tw_grasp_set_curve", [c_void_p, c_int32, POINTER(c_void_p)], _STATUS),
     # ---- gripper, plugins, planner (issue 5)
     ("tw_gripper_options_default", [POINTER(GripperOptions)], None),
     ("tw_gripper_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),

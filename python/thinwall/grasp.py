@@ -47,6 +47,12 @@ class Grasp:
     feasible: bool             # force_min <= force_max
     vertices: np.ndarray       # mesh vertex id of each contact
     joints: dict = field(default_factory=dict)  # joint values by URDF joint name
+    # higher-order force window (a model given to rank_point_contacts / plan), else defaults:
+    nonlinear: bool = False    # force_max (and with order 2 S_d) from the nonlinear pinch curve
+    buckles_below_grip_force: bool = False  # the curve's first limit point lies below F_G
+    limit_force: float = math.inf  # first limit / bifurcation force on the curve (N)
+    force_max_linear: float = math.nan  # the linear window's upper end (N)
+    curve: object = None       # the thinwall.PinchCurve of the contact pair
 
     @property
     def approach(self) -> np.ndarray:
@@ -54,7 +60,7 @@ class Grasp:
         return self.pose[:3, 2].copy()
 
     @classmethod
-    def _from_struct(cls, g: _abi.Grasp, joints: dict) -> "Grasp":
+    def _from_struct(cls, g: _abi.Grasp, joints: dict, curve=None) -> "Grasp":
         def array(values, shape):
             return np.array(values[:], dtype=float).reshape(shape)
         return cls(pose=array(g.pose, (4, 4)), width=g.width, contacts=array(g.contact, (2, 3)),
@@ -64,7 +70,12 @@ class Grasp:
                    S_c_contact=array(g.S_c_contact, (2,)), overlap=array(g.overlap, (2,)),
                    deformation=g.deformation, force=g.force, force_min=g.force_min,
                    force_max=g.force_max, feasible=bool(g.feasible),
-                   vertices=np.array(g.vertex[:], dtype=np.int32), joints=dict(joints))
+                   vertices=np.array(g.vertex[:], dtype=np.int32), joints=dict(joints),
+                   nonlinear=bool(g.nonlinear),
+                   buckles_below_grip_force=bool(g.buckles_below_grip_force),
+                   limit_force=g.limit_force if g.nonlinear else math.inf,
+                   force_max_linear=g.force_max_linear if g.nonlinear else g.force_max,
+                   curve=curve)
 
     def to_dict(self) -> dict:
         """Plain JSON-ready values (lists and floats; an infinite force bound becomes None)."""
@@ -80,6 +91,10 @@ class Grasp:
                                                   _finite_or_none(self.force_max)],
             "feasible": self.feasible, "vertices": self.vertices.tolist(),
             "joints": dict(self.joints),
+            **({"nonlinear": {"limit_force": _finite_or_none(self.limit_force),
+                              "buckles_below_grip_force": self.buckles_below_grip_force,
+                              "force_max_linear": _finite_or_none(self.force_max_linear)}}
+               if self.nonlinear else {}),
         }
 
 
@@ -110,8 +125,26 @@ class Grasps(list):
         return "\n".join(lines)
 
 
-def grasps_from_set(pointer: c_void_p) -> Grasps:
-    """Read every grasp of a tw_grasp_set handle into :class:`Grasps`, then release the handle."""
+def grasps_from_set(pointer: c_void_p, model=None, scores=None, nonlinear_top=10, order=1,
+                    steps=20, progress=False) -> Grasps:
+    """Read every grasp of a tw_grasp_set handle into :class:`Grasps`, then release the handle.
+    With a :class:`thinwall.Model`, the first ``nonlinear_top`` grasps first get the nonlinear
+    force window (tw_grasp_set_nonlinear_window; ``scores`` the ScoreOptions of the ranking,
+    ``order`` 2 also recomputes S_d)."""
+    if model is not None:
+        from ._progress import Progress
+        options = _abi.options(_abi.NonlinearWindowOptions, lib.tw_nonlinear_window_options_default)
+        options.top, options.order, options.steps = int(nonlinear_top), int(order), int(steps)
+        if scores is not None:
+            options.scores = scores
+        window = c_void_p()
+        try:
+            with Progress(progress) as callback:
+                lib.tw_grasp_set_nonlinear_window(pointer, model.handle, byref(options),
+                                                  callback.fn, None, byref(window))
+        finally:
+            lib.tw_grasp_set_release(pointer)
+        pointer = window
     try:
         count = c_int32()
         lib.tw_grasp_set_size(pointer, byref(count))
@@ -124,7 +157,13 @@ def grasps_from_set(pointer: c_void_p) -> Grasps:
             values = _abi.c_double_p()
             lib.tw_grasp_set_joints(pointer, i, byref(n), byref(names), byref(values))
             joints = {names[k].decode(): values[k] for k in range(n.value)}
-            grasps.append(Grasp._from_struct(struct, joints))
+            borrowed = c_void_p()
+            lib.tw_grasp_set_curve(pointer, i, byref(borrowed))
+            curve = None
+            if borrowed.value:
+                from .pinch_curve import PinchCurve
+                curve = PinchCurve._copy_of(borrowed)
+            grasps.append(Grasp._from_struct(struct, joints, curve))
         text = c_char_p()
         lib.tw_grasp_set_provenance(pointer, byref(text))
         return Grasps(grasps, json.loads(text.value.decode()) if text.value else {})

@@ -299,13 +299,15 @@ def plugin_folders() -> list:
 
 def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8, seed=1,
          contact_config=None, pregrasp_margin=0.01, approach_distance=0.05, approach_step=0.0,
-         contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, **options) -> Grasps:
+         contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, model=None,
+         nonlinear_top=10, order=1, **options) -> Grasps:
     """Ranked gripper poses on a stiffness map: each :class:`thinwall.Grasp` carries the root
     pose (4x4, object frame), width, joint values by name, contacts, every score component,
     deformation and provenance. ``contact`` is a plugin name or path (default flat_pad, or
     point_tip for pads without area); ``contact_config`` a dict or JSON string of its settings;
     ``ground``: the object stands on the plane through its lowest point along ``up`` and the
-    gripper may not reach below it; other keywords are the score/rank options of :func:`thinwall.rank_point_contacts`."""
+    gripper may not reach below it; ``model``, ``nonlinear_top``, ``order``: the nonlinear force
+    window as in :func:`thinwall.rank_point_contacts`; other keywords are its score/rank options."""
     struct = _abi.options(_abi.PlanOptions, lib.tw_plan_options_default)
     struct.rank = rank_options(force, gripper.width_range[1], top, **options)
     struct.approaches = int(approaches)
@@ -326,4 +328,5 @@ def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=8,
         struct.contact_config = keep[-1]
     out = c_void_p()
     lib.tw_plan(_pointer(smap), gripper.handle, byref(struct), _abi.PROGRESS_FN(), None, byref(out))
-    return grasps_from_set(out)
+    return grasps_from_set(out, model=model, scores=struct.rank.scores, nonlinear_top=nonlinear_top,
+                           order=order)

@@ -54,6 +54,13 @@ class PinchCurve:
         self.cutbacks, self.factorizations = info.cutbacks, info.factorizations
 
     @classmethod
+    def _copy_of(cls, borrowed: c_void_p) -> "PinchCurve":
+        """A copy of a borrowed curve handle (e.g. of a grasp set), which it does not keep."""
+        curve = cls(_Handle(borrowed))
+        curve._handle = None
+        return curve
+
+    @classmethod
     def compute(cls, model, vertex, partner=None, force_max=10.0, steps=20, follower=False,
                 progress=False, threads=0) -> "PinchCurve":
         """The curve at ``vertex`` of a :class:`thinwall.Model` (see Model.pinch_curve)."""

@@ -96,12 +96,15 @@ def score_maps(smap, force=10.0, **weights) -> dict:
     return maps
 
 
-def rank_point_contacts(smap, force=10.0, max_width=0.085, top=20, **options) -> Grasps:
+def rank_point_contacts(smap, force=10.0, max_width=0.085, top=20, model=None, nonlinear_top=10,
+                        order=1, **options) -> Grasps:
     """Two-contact grasps with ideal point tips, best S_G first: one per antipodal vertex pair
     within ``max_width`` (m), non-maximum suppressed (``nms_distance``, ``nms_angle_deg``), the
     ``top`` best kept (<= 0 keeps all); infeasible force windows dropped unless
-    ``feasible_only=False`` (``mass`` kg, ``friction`` mu)."""
+    ``feasible_only=False`` (``mass`` kg, ``friction`` mu). With the map's ``model`` the first
+    ``nonlinear_top`` grasps get the nonlinear force window (order 2: also S_d) and their curve."""
     struct = rank_options(force, max_width, top, **options)
     out = c_void_p()
     lib.tw_rank_point_contacts(_pointer(smap), byref(struct), byref(out))
-    return grasps_from_set(out)
+    return grasps_from_set(out, model=model, scores=struct.scores, nonlinear_top=nonlinear_top,
+                           order=order)

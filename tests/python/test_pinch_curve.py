@@ -99,3 +99,28 @@ def test_validation_containers_plain_cup_rim_softens_banded_does_not_bottle_stif
     # least 1.5 x the linear one.
     at_5n = curve.deflection_at(5.0)
     assert at_5n is not None and at_5n >= 1.5 * 5.0 / curve.linear_stiffness, at_5n
+
+
+def test_nonlinear_force_window_of_the_top_grasps_uses_the_curve(cylinder_model):
+    """rank_point_contacts with the model: the first nonlinear_top grasps carry their pinch curve,
+    force_max = min(force at delta_max on the curve, first limit force), and order 2 S_d from the
+    curve's deflection at F_G; the others keep the linear window."""
+    smap = cylinder_model.stiffness_map(force=10.0)
+    linear = thinwall.rank_point_contacts(smap, force=10.0, top=4)
+    grasps = thinwall.rank_point_contacts(smap, force=10.0, top=4, model=cylinder_model,
+                                          nonlinear_top=2, order=2)
+    assert [g.nonlinear for g in grasps] == [True, True, False, False]
+    for g, lin in zip(grasps[:2], linear[:2]):
+        c = g.curve
+        assert c is not None and c.vertex == g.vertices[0] and c.partner == g.vertices[1]
+        at_delta = c.force_at(DELTA_MAX)
+        expected = min(at_delta if at_delta is not None else np.inf, g.limit_force)
+        if at_delta is not None:
+            assert g.force_max == pytest.approx(expected, rel=1e-12)
+        assert g.force_max_linear == pytest.approx(lin.force_max, rel=1e-12)
+        assert g.buckles_below_grip_force == (g.limit_force < g.force)
+        assert g.deformation == pytest.approx(c.deflection_at(g.force), rel=1e-9)
+        print(f"\ngrasp at vertices {g.vertices}: window upper end {g.force_max:.2f} N nonlinear, "
+              f"{lin.force_max:.2f} N linear; |u| at F_G {1e3 * g.deformation:.2f} mm nonlinear, "
+              f"{1e3 * lin.deformation:.2f} mm linear; S_d {g.S_d:.3f} vs {lin.S_d:.3f}")
+    assert grasps[2].curve is None and grasps[2].force_max == linear[2].force_max

@@ -440,6 +440,11 @@ typedef struct tw_grasp {
   int32_t feasible;      /* 1 when force_min <= force_max */
   int32_t vertex[2];     /* mesh vertex of each contact */
   int32_t joint_count;   /* joint values available through tw_grasp_set_joints (0 for point tips) */
+  /* Higher-order force window (tw_grasp_set_nonlinear_window; zero otherwise): */
+  int32_t nonlinear;     /* 1 when force_max (and with order 2 S_d) come from the pinch curve */
+  int32_t buckles_below_grip_force; /* 1 when the curve's first limit point lies below F_G */
+  double limit_force;    /* force of the curve's first limit or bifurcation point (N; inf: none) */
+  double force_max_linear; /* the linear window's upper end */
 } tw_grasp;
 
 /* Fill rank options with the defaults above. */
@@ -460,6 +465,28 @@ TW_API tw_status tw_grasp_set_joints(tw_grasp_set set, int32_t i, int32_t* count
                                      const char* const** names, const double** values);
 /* Provenance of the set as a JSON object (map provenance, options, candidate counts, version). */
 TW_API tw_status tw_grasp_set_provenance(tw_grasp_set set, const char** json);
+
+/* Options of the higher-order (nonlinear) force window. */
+typedef struct tw_nonlinear_window_options {
+  size_t struct_size;
+  int32_t top;             /* the first top grasps get a pinch curve; 10 */
+  int order;               /* 1: force window only; 2: also S_d (and S_G) from the nonlinear
+                              deflection at F_G; 1 */
+  int steps;               /* pinch-curve steps; 20 */
+  int threads;             /* 0 = all cores */
+  tw_score_options scores; /* delta_max and w_d of S_d (the ranking's scores); paper defaults */
+} tw_nonlinear_window_options;
+
+/* Fill nonlinear-window options with the defaults above. */
+TW_API void tw_nonlinear_window_options_default(tw_nonlinear_window_options* options);
+/* A copy of a grasp set whose first top grasps carry the pinch curve of their contact pair on
+ * the model: force_max = min(force at delta_max on the curve, first limit force), limit_force,
+ * buckles_below_grip_force, and with order 2 S_d from the curve's deflection at F_G. */
+TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
+                                               const tw_nonlinear_window_options* options,
+                                               tw_progress_fn progress, void* user, tw_grasp_set* out);
+/* Borrowed pinch curve of grasp i (NULL when it has none), valid while the set lives. */
+TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve* out);
 
 /*---- Gripper (issue 5) -----------------------------------------------------------------------*/
 

@@ -30,17 +30,19 @@ struct tw_stiffness_map_s {
   tw_mesh_s mesh;  // borrowed by tw_stiffness_map_mesh
 };
 
+struct tw_pinch_curve_s {
+  std::shared_ptr<const tw::fem::PinchCurve> curve;
+};
+
 struct tw_grasp_set_s {
   explicit tw_grasp_set_s(tw::grasp::GraspSetPtr grasps) : set(std::move(grasps)) {
     for (const auto& g : set->grasps) {
       joint_names.emplace_back();
       for (const auto& name : g.joint_names) joint_names.back().push_back(name.c_str());
+      curves.push_back(g.curve ? std::make_unique<tw_pinch_curve_s>(tw_pinch_curve_s{g.curve}) : nullptr);
     }
   }
   tw::grasp::GraspSetPtr set;
   std::vector<std::vector<const char*>> joint_names;  // c_str() views for tw_grasp_set_joints
-};
-
-struct tw_pinch_curve_s {
-  tw::fem::PinchCurve curve;
+  std::vector<std::unique_ptr<tw_pinch_curve_s>> curves;  // borrowed by tw_grasp_set_curve
 };

@@ -4,6 +4,8 @@
 
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "grasp/nonlinear_window.hpp"
+#include "score/scores.hpp"
 
 namespace {
 
@@ -12,7 +14,7 @@ using tw::capi::require;
 
 const tw::fem::PinchCurve& curve_of(tw_pinch_curve curve, const char* function) {
   require(curve, function, "curve");
-  return curve->curve;
+  return *curve->curve;
 }
 
 // Writes a view of one of the curve's arrays through out.
@@ -57,7 +59,7 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
     tw::fem::PinchCurve curve = tw::fem::pinch_curve(
         *model->model, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });
     tw::report_progress(progress, user, 1.0, "pinch curve: done");
-    *out = new tw_pinch_curve_s{std::move(curve)};
+    *out = new tw_pinch_curve_s{std::make_shared<const tw::fem::PinchCurve>(std::move(curve))};
   });
 }
 
@@ -108,6 +110,60 @@ TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out) {
   return guard([&] {
     require(out, "tw_pinch_curve_notes", "out");
     *out = curve_of(curve, "tw_pinch_curve_notes").notes.c_str();
+  });
+}
+
+TW_API void tw_nonlinear_window_options_default(tw_nonlinear_window_options* o) {
+  if (!o) return;
+  std::memset(static_cast<void*>(o), 0, sizeof *o);
+  o->struct_size = sizeof *o;
+  o->top = 10;
+  o->order = 1;
+  o->steps = 20;
+  tw_score_options_default(&o->scores);
+}
+
+TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
+                                               const tw_nonlinear_window_options* options, tw_progress_fn progress,
+                                               void* user, tw_grasp_set* out) {
+  return guard([&] {
+    const char* fn = "tw_grasp_set_nonlinear_window";
+    require(out, fn, "out");
+    *out = nullptr;
+    require(set, fn, "set");
+    require(model, fn, "model");
+    const tw_nonlinear_window_options o = tw::capi::read_options(options, tw_nonlinear_window_options_default, fn);
+    if (o.order != 1 && o.order != 2)
+      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.order = " + std::to_string(o.order) +
+                                                   " must be 1 (force window) or 2 (also S_d)");
+    if (o.steps < 1) throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.steps must be >= 1");
+    tw::score::validate(o.scores, fn);
+    tw::grasp::NonlinearWindowOptions w;
+    w.top = o.top;
+    w.rescore = o.order == 2;
+    w.steps = o.steps;
+    w.threads = o.threads;
+    w.delta_max = o.scores.delta_max;
+    const tw_score_options scores = o.scores;
+    w.deformation_score = [scores](double d) { return tw::score::deformation_score(d, scores); };
+    tw::report_progress(progress, user, 0.0, "nonlinear window: starting");
+    tw::grasp::GraspSetPtr result = tw::grasp::nonlinear_force_window(
+        *set->set, *model->model, w, [&](double f) { tw::report_progress(progress, user, f, "nonlinear window: pinch curves"); });
+    tw::report_progress(progress, user, 1.0, "nonlinear window: done");
+    *out = new tw_grasp_set_s(std::move(result));
+  });
+}
+
+TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve* out) {
+  return guard([&] {
+    const char* fn = "tw_grasp_set_curve";
+    require(out, fn, "out");
+    *out = nullptr;
+    require(set, fn, "set");
+    if (i < 0 || static_cast<size_t>(i) >= set->curves.size())
+      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": i = " + std::to_string(i) + " is not a grasp of the " +
+                                                   std::to_string(set->curves.size()) + "-grasp set");
+    *out = set->curves[static_cast<size_t>(i)].get();
   });
 }
 

@@ -17,6 +17,7 @@ struct PinchCurveOptions {
   double force_max = 10;   // N
   int steps = 20;          // the first step is force_max / steps; steps adapt
   bool follower = false;   // forces turn with the surface (along the rotated normals)
+  double max_deflection = 0;  // > 0: stop once |u_x| exceeds this (m)
   int threads = 0;
 };
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "fem/pinch_curve.hpp"
 #include "thinwall/thinwall.h"
 
 namespace tw::grasp {
@@ -18,6 +19,7 @@ struct Grasp {
   tw_grasp data{};
   std::vector<std::string> joint_names;  // URDF joint names (empty for ideal point tips)
   std::vector<double> joint_values;      // radians or metres, same order
+  std::shared_ptr<const fem::PinchCurve> curve;  // the nonlinear pinch curve, when computed
 };
 
 // Grasps best first, with the provenance of how they were found.
