@@ -63,6 +63,9 @@ void half_stiffness(PinchCurve& c) {
 PinchCurve pinch_curve(const Model& model, int32_t vertex, const PinchCurveOptions& o, const FractionProgress& progress) {
   const Mesh& mesh = *model.mesh;
   const int32_t nv = mesh.vertex_count();
+  if (model.transfer)
+    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: the model lives on the mid-surface of a solid wall; the "
+                                         "nonlinear curve is only available on as-is surface models (surface = as-is)");
   if (vertex < 0 || vertex >= nv)
     throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: vertex " + std::to_string(vertex) + " is not in the " +
                                              std::to_string(nv) + "-vertex mesh");
