@@ -38,6 +38,11 @@ from .stiffness_map import StiffnessMap  # noqa: E402
 
 __all__ += ["StiffnessMap"]
 
+# nonlinear pinch curve
+from .pinch_curve import PinchCurve  # noqa: E402
+
+__all__ += ["PinchCurve"]
+
 # gripper, plugins, planner
 from .gripper import Gripper  # noqa: E402
 from .planner import plan  # noqa: E402

@@ -77,6 +77,21 @@ class _Struct(ctypes.Structure):
 
 
 class MeshOptions(_Struct):
+class PinchCurveOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("partner", c_int32), ("force_max", c_double),
+                ("steps", c_int), ("follower", c_int), ("threads", c_int)]
+
+
+class PinchCurveInfo(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("vertex", c_int32), ("partner", c_int32),
+                ("points", c_int32), ("critical_kind", c_int32), ("critical_force", c_double),
+                ("critical_deflection", c_double), ("half_stiffness_deflection", c_double),
+                ("half_stiffness_force", c_double), ("linear_stiffness", c_double),
+                ("axis", c_double * 3), ("completed", c_int32), ("cutbacks", c_int32),
+                ("factorizations", c_int32)]
+
+
+class MeshOptions(ctypes.Structure):
     _fields_ = [("struct_size", c_size_t), ("scale", c_double), ("clean", c_int), ("weld", c_int),
                 ("weld_tolerance", c_double), ("drop_degenerate", c_int),
                 ("drop_duplicate_faces", c_int), ("orient", c_int),
@@ -180,7 +195,14 @@ class Grasp(_Struct):
                 ("S_n_contact", c_double * 2), ("S_c_contact", c_double * 2),
                 ("overlap", c_double * 2), ("deformation", c_double), ("force", c_double),
                 ("force_min", c_double), ("force_max", c_double), ("feasible", c_int32),
-                ("vertex", c_int32 * 2), ("joint_count", c_int32)]
+                ("vertex", c_int32 * 2), ("joint_count", c_int32), ("nonlinear", c_int32),
+                ("buckles_below_grip_force", c_int32), ("limit_force", c_double),
+                ("force_max_linear", c_double)]
+
+
+class NonlinearWindowOptions(ctypes.Structure):
+    _fields_ = [("struct_size", c_size_t), ("top", c_int32), ("order", c_int), ("steps", c_int),
+                ("threads", c_int), ("scores", ScoreOptions)]
 
 
 # ---- gripper, plugins, planner: structs
@@ -300,6 +322,17 @@ _FUNCTIONS = [
     ("tw_model_solve_contacts", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p], _STATUS),
     ("tw_model_coupling", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p, c_double_p],
      _STATUS),
+    # ---- nonlinear pinch curve
+    ("tw_pinch_curve_options_default", [POINTER(PinchCurveOptions)], None),
+    ("tw_model_pinch_curve", [c_void_p, c_int32, POINTER(PinchCurveOptions), PROGRESS_FN, c_void_p,
+                              POINTER(c_void_p)], _STATUS),
+    ("tw_pinch_curve_release", [c_void_p], None),
+    ("tw_pinch_curve_get_info", [c_void_p, POINTER(PinchCurveInfo)], _STATUS),
+    ("tw_pinch_curve_force", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_deflection", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_closing", [c_void_p, POINTER(c_double_p)], _STATUS),
+    ("tw_pinch_curve_negative_pivots", [c_void_p, POINTER(c_int32_p)], _STATUS),
+    ("tw_pinch_curve_notes", [c_void_p, POINTER(c_char_p)], _STATUS),
     # ---- stiffness map
     ("tw_stiffness_options_default", [POINTER(StiffnessOptions)], None),
     ("tw_stiffness_map_compute", [c_void_p, POINTER(StiffnessOptions), PROGRESS_FN, c_void_p,
@@ -332,6 +365,11 @@ _FUNCTIONS = [
                              POINTER(c_double_p)], _STATUS),
     ("tw_grasp_set_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
     # ---- gripper, plugins, planner
+    ("tw_nonlinear_window_options_default", [POINTER(NonlinearWindowOptions)], None),
+    ("tw_grasp_set_nonlinear_window", [c_void_p, c_void_p, POINTER(NonlinearWindowOptions),
+                                       PROGRESS_FN, c_void_p, POINTER(c_void_p)], _STATUS),
+    ("tw_grasp_set_curve", [c_void_p, c_int32, POINTER(c_void_p)], _STATUS),
+    # ---- gripper, plugins, planner (issue 5)
     ("tw_gripper_options_default", [POINTER(GripperOptions)], None),
     ("tw_gripper_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),
     ("tw_gripper_release", [c_void_p], None),

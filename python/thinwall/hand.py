@@ -19,7 +19,8 @@ from . import _abi
 from ._abi import lib
 from ._progress import Progress
 from ._handle import Handle
-from .scores import _pointer, score_options
+from .scores import score_options
+from .stiffness_map import map_handle
 from .units import parse_quantity
 
 
@@ -255,7 +256,7 @@ def plan_hand(smap, hand: Hand, model=None, force=10.0, friction=0.5, epsilon_we
     struct.nms_angle_deg = float(nms_angle_deg)
     out = c_void_p()
     with Progress(progress) as callback:
-        lib.tw_hand_plan(model.handle, _pointer(smap), hand.handle, byref(struct), callback.fn, None,
+        lib.tw_hand_plan(model.handle, map_handle(smap), hand.handle, byref(struct), callback.fn, None,
                          byref(out))
     handle = Handle(out, lib.tw_hand_grasp_set_release)
     text = c_char_p()

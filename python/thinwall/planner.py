@@ -18,14 +18,17 @@ from .units import parse_quantity
 
 def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=None, seed=1,
          contact_config=None, pregrasp_margin=0.01, approach_distance=0.05, approach_step=0.0,
-         contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, progress=None, **options) -> Grasps:
+         contact_clearance=5e-4, max_pairs=0, threads=0, ground=True, progress=None, model=None,
+         nonlinear_top=10, order=1, **options) -> Grasps:
     """Ranked gripper poses on a stiffness map: each :class:`thinwall.Grasp` carries the root
     pose (4x4, object frame), width, joint values by name, contacts, every score component,
     deformation and provenance. ``contact`` is a plugin name or path (default flat_pad, or
     point_tip for pads without area); ``contact_config`` a dict or JSON string of its settings;
     ``ground``: the object stands on the plane through its lowest point along ``up`` and the
     gripper may not reach below it; ``progress``: None, True (a tqdm bar) or a callable
-    ``(fraction, stage) -> bool`` (returning True cancels); other keywords are the score/rank options of :func:`thinwall.rank_point_contacts`.
+    ``(fraction, stage) -> bool`` (returning True cancels); ``model``, ``nonlinear_top``, ``order``:
+    the nonlinear force window as in :func:`thinwall.rank_point_contacts`; other keywords are its
+    score/rank options.
     A :class:`thinwall.Hand` plans through :func:`thinwall.hand.plan_hand` (its keywords)."""
     from .hand import Hand, plan_hand
     if isinstance(gripper, Hand):

@@ -409,6 +409,60 @@ TW_API tw_status tw_stiffness_map_provenance(tw_stiffness_map map, const char** 
 
 /*---- Scores ----------------------------------------------------------------------------------*/
 /* The paper's per-vertex score maps S_d, S_n, S_c, S_h and their product S_G. */
+/*---- Nonlinear pinch curve (issue 14) --------------------------------------------------------*/
+
+typedef struct tw_pinch_curve_s* tw_pinch_curve;
+
+/* The first critical point on a pinch curve, from the inertia of the tangent. */
+typedef enum tw_critical_kind {
+  TW_CRITICAL_NONE = 0,
+  TW_CRITICAL_LIMIT = 1,       /* the load passes a maximum (snap-through) */
+  TW_CRITICAL_BIFURCATION = 2  /* a negative pivot appears while the load still rises (buckling) */
+} tw_critical_kind;
+
+typedef struct tw_pinch_curve_options {
+  size_t struct_size;
+  int32_t partner;   /* -2: the model's antipode of the vertex; -1: single-point load; else a vertex */
+  double force_max;  /* N; 10 */
+  int steps;         /* first step force_max / steps, adaptive after; 20 */
+  int follower;      /* non-zero: the forces turn with the surface normals; 0 */
+  int threads;       /* 0 = all cores */
+} tw_pinch_curve_options;
+
+typedef struct tw_pinch_curve_info {
+  size_t struct_size;
+  int32_t vertex, partner, points;   /* points: length of each curve view */
+  int32_t critical_kind;             /* tw_critical_kind */
+  double critical_force, critical_deflection;        /* N, m (|u_x|) */
+  double half_stiffness_deflection, half_stiffness_force; /* tangent fell to half; -1 never */
+  double linear_stiffness;           /* F / |u_x| of the linear model: the map's s(x), N/m */
+  double axis[3];                    /* closing axis: towards the partner, or -n_x */
+  int32_t completed;                 /* 1 when the curve reached force_max */
+  int32_t cutbacks, factorizations;
+} tw_pinch_curve_info;
+
+/* Fill pinch-curve options with the defaults above. */
+TW_API void tw_pinch_curve_options_default(tw_pinch_curve_options* options);
+/* Geometrically nonlinear (EICR shell, arc-length) force-deflection curve of the paired pinch at
+ * a vertex on the model's mesh, fixture and thickness; limit points are passed and reported. */
+TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_pinch_curve_options* options,
+                                      tw_progress_fn progress, void* user, tw_pinch_curve* out);
+/* Free a pinch curve (NULL is allowed). */
+TW_API void tw_pinch_curve_release(tw_pinch_curve curve);
+/* Summary of the curve; info->struct_size must be set by the caller. */
+TW_API tw_status tw_pinch_curve_get_info(tw_pinch_curve curve, tw_pinch_curve_info* info);
+/* View of the forces F of the curve's points (N), from 0. */
+TW_API tw_status tw_pinch_curve_force(tw_pinch_curve curve, const double** out);
+/* View of the deflections |u_x| of the curve's points (m). */
+TW_API tw_status tw_pinch_curve_deflection(tw_pinch_curve curve, const double** out);
+/* View of u_x along the closing axis at the curve's points (m). */
+TW_API tw_status tw_pinch_curve_closing(tw_pinch_curve curve, const double** out);
+/* View of the negative-pivot count of the tangent at the curve's points (-1: singular). */
+TW_API tw_status tw_pinch_curve_negative_pivots(tw_pinch_curve curve, const int32_t** out);
+/* Cut-backs and why the path stopped, one line each (empty when nothing happened). */
+TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out);
+
+/*---- Scores (issue 4) ------------------------------------------------------------------------*/
 
 /* Which points form the neighbourhood N_d(x) of the contact and curvature scores. */
 typedef enum tw_neighbourhood {
@@ -481,6 +535,11 @@ typedef struct tw_grasp {
   int32_t feasible;      /* 1 when force_min <= force_max */
   int32_t vertex[2];     /* mesh vertex of each contact */
   int32_t joint_count;   /* joint values available through tw_grasp_set_joints (0 for point tips) */
+  /* Higher-order force window (tw_grasp_set_nonlinear_window; zero otherwise): */
+  int32_t nonlinear;     /* 1 when force_max (and with order 2 S_d) come from the pinch curve */
+  int32_t buckles_below_grip_force; /* 1 when the curve's first limit point lies below F_G */
+  double limit_force;    /* force of the curve's first limit or bifurcation point (N; inf: none) */
+  double force_max_linear; /* the linear window's upper end */
 } tw_grasp;
 
 /* Fill rank options with the defaults above. */
@@ -504,6 +563,29 @@ TW_API tw_status tw_grasp_set_provenance(tw_grasp_set set, const char** json);
 
 /*---- Gripper ---------------------------------------------------------------------------------*/
 /* Grippers from URDF: kinematics, the derived parallel jaw, collision and distance queries. */
+/* Options of the higher-order (nonlinear) force window. */
+typedef struct tw_nonlinear_window_options {
+  size_t struct_size;
+  int32_t top;             /* the first top grasps get a pinch curve; 10 */
+  int order;               /* 1: force window only; 2: also S_d (and S_G) from the nonlinear
+                              deflection at F_G; 1 */
+  int steps;               /* pinch-curve steps; 20 */
+  int threads;             /* 0 = all cores */
+  tw_score_options scores; /* delta_max and w_d of S_d (the ranking's scores); paper defaults */
+} tw_nonlinear_window_options;
+
+/* Fill nonlinear-window options with the defaults above. */
+TW_API void tw_nonlinear_window_options_default(tw_nonlinear_window_options* options);
+/* A copy of a grasp set whose first top grasps carry the pinch curve of their contact pair on
+ * the model: force_max = min(force at delta_max on the curve, first limit force), limit_force,
+ * buckles_below_grip_force, and with order 2 S_d from the curve's deflection at F_G. */
+TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
+                                               const tw_nonlinear_window_options* options,
+                                               tw_progress_fn progress, void* user, tw_grasp_set* out);
+/* Borrowed pinch curve of grasp i (NULL when it has none), valid while the set lives. */
+TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve* out);
+
+/*---- Gripper (issue 5) -----------------------------------------------------------------------*/
 
 typedef struct tw_gripper_s* tw_gripper;
 
