@@ -76,13 +76,12 @@ class _Struct(ctypes.Structure):
         return cls._types
 
 
-class MeshOptions(_Struct):
-class PinchCurveOptions(ctypes.Structure):
+class PinchCurveOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("partner", c_int32), ("force_max", c_double),
                 ("steps", c_int), ("follower", c_int), ("threads", c_int)]
 
 
-class PinchCurveInfo(ctypes.Structure):
+class PinchCurveInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("vertex", c_int32), ("partner", c_int32),
                 ("points", c_int32), ("critical_kind", c_int32), ("critical_force", c_double),
                 ("critical_deflection", c_double), ("half_stiffness_deflection", c_double),
@@ -91,7 +90,7 @@ class PinchCurveInfo(ctypes.Structure):
                 ("factorizations", c_int32)]
 
 
-class MeshOptions(ctypes.Structure):
+class MeshOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("scale", c_double), ("clean", c_int), ("weld", c_int),
                 ("weld_tolerance", c_double), ("drop_degenerate", c_int),
                 ("drop_duplicate_faces", c_int), ("orient", c_int),
@@ -158,13 +157,13 @@ class ModelInfo(_Struct):
                 ("paired_vertices", c_int32), ("reused_analysis", c_int32)]
 
 
-class BlasInfo(ctypes.Structure):
+class BlasInfo(_Struct):
     _fields_ = [("struct_size", c_size_t), ("library", c_char * 256), ("config", c_char * 128),
                 ("core", c_char * 32), ("recommended_core", c_char * 32), ("generic", c_int),
                 ("threads", c_int), ("dgemm_gflops", c_double)]
 
 
-class ReferenceFactorization(ctypes.Structure):
+class ReferenceFactorization(_Struct):
     _fields_ = [("struct_size", c_size_t), ("analyse_seconds", c_double),
                 ("factor_seconds", c_double), ("nnz_factor", c_int64), ("flops", c_double)]
 
@@ -200,7 +199,7 @@ class Grasp(_Struct):
                 ("force_max_linear", c_double)]
 
 
-class NonlinearWindowOptions(ctypes.Structure):
+class NonlinearWindowOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("top", c_int32), ("order", c_int), ("steps", c_int),
                 ("threads", c_int), ("scores", ScoreOptions)]
 
@@ -258,7 +257,7 @@ class PlanOptions(_Struct):
 
 
 # ---- hands (issue 12): structs
-class HandPlanOptions(ctypes.Structure):
+class HandPlanOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("scores", ScoreOptions), ("approaches", c_int32),
                 ("rolls", c_int32), ("spreads", c_int32), ("depths", c_int32),
                 ("clearance", c_double), ("standoff", c_double), ("tolerance", c_double),

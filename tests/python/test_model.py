@@ -141,16 +141,18 @@ def test_a_second_model_of_the_same_pattern_reuses_the_analysis_and_gives_the_fr
     second = Model(mesh, material="hdpe", thickness=1.5 * thickness)
     assert second.info["reused_analysis"] == 1
     assert Model(mesh, material="hdpe", fixture="free").info["reused_analysis"] == 0
-    reused = second.stiffness_map()
-    del first, second
+    reused_map = second.stiffness_map()
+    reused = {"antipode": reused_map.antipode.copy(), "stiffness": reused_map.stiffness.copy(),
+              "compliance": reused_map.compliance.copy()}
+    del first, second, reused_map  # a map computed in-process keeps its model (hands plan with it)
     gc.collect()
     fresh_model = Model(mesh, material="hdpe", thickness=1.5 * thickness)
     assert fresh_model.info["reused_analysis"] == 0, "nothing of the released models is kept"
     fresh = fresh_model.stiffness_map()
     free = np.isfinite(fresh.stiffness)
-    assert np.array_equal(reused.antipode, fresh.antipode)
-    assert np.abs(reused.stiffness[free] / fresh.stiffness[free] - 1).max() <= 1e-12
-    assert np.abs(reused.compliance - fresh.compliance).max() <= 1e-12 * np.abs(fresh.compliance).max()
+    assert np.array_equal(reused["antipode"], fresh.antipode)
+    assert np.abs(reused["stiffness"][free] / fresh.stiffness[free] - 1).max() <= 1e-12
+    assert np.abs(reused["compliance"] - fresh.compliance).max() <= 1e-12 * np.abs(fresh.compliance).max()
 
 
 def test_material_none_with_E_is_a_custom_material(cylinder):

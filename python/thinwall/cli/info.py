@@ -94,7 +94,7 @@ def run(args) -> int:
     """Load, clean (and remesh) the mesh, print the report; 0 on success."""
     if args.system:
         system = system_summary()
-        print(json.dumps(system, indent=2) if args.json else format_system(system))
+        print(json_text(system, indent=2) if args.json else format_system(system))
         if args.mesh is None:
             return 0
     elif args.mesh is None:

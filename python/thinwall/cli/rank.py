@@ -123,8 +123,15 @@ def run(args) -> int:
         print(grasps.table())
     if args.json:
         from ..export import grasps_document, save_document
-        save_document(grasps_document(grasps, getattr(args, "loaded_gripper", None), map_file=args.map,
-                                      up=keywords.get("up", (0, 0, 1))), args.json)
+        from ..hand import Hand
+        gripper = getattr(args, "loaded_gripper", None)
+        if isinstance(gripper, Hand):  # hand grasps have k contacts: their own JSON records
+            save_document({"format": "thinwall.hand_grasps", "version": 1, "map": args.map,
+                           "grasps": [g.record for g in grasps],
+                           "provenance": grasps.provenance}, args.json)
+        else:
+            save_document(grasps_document(grasps, gripper, map_file=args.map,
+                                          up=keywords.get("up", (0, 0, 1))), args.json)
         print(f"wrote {args.json}")
     if args.png:
         from ..plot import score_figure
