@@ -143,9 +143,11 @@ Override read_override(const std::string& urdf_path, const std::string& given, L
   o.config = json::parse(read_regular_file(o.path, kMaxTextFileBytes), o.path);
   if (!o.config.is_object()) throw Error(TW_ERR_PARSE, o.path + ": the override file must hold a JSON object");
   static const char* known[] = {"closing_joint", "coupled_joints", "pad_links", "pads", "approach", "ignore_links", "keep_links"};
-  for (const auto& [key, value] : o.config.items())
+  for (const auto& item : o.config.items()) {
+    const std::string& key = item.key();  // a named reference: clang 14 refuses lambda captures of bindings
     if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return key == k; }))
       throw Error(TW_ERR_PARSE, o.path + ": unknown key \"" + key + "\"");
+  }
   for (const char* key : {"ignore_links", "keep_links"})
     if (const auto* v = json::find(o.config, key)) {
       if (!v->is_array()) throw Error(TW_ERR_PARSE, o.path + ": " + key + " must list link names");
