@@ -134,24 +134,6 @@ void merge_pattern(const LowerCsc& a, const std::vector<std::pair<int32_t, int32
   }
 }
 
-// A CHOLMOD view (no copy) of a sorted, packed lower triangle with int64 indices; values NULL
-// makes it a pattern.
-cholmod_sparse lower_view(int64_t n, size_t nzmax, int64_t* colptr, int64_t* rowind, double* values) {
-  cholmod_sparse view{};
-  view.nrow = view.ncol = static_cast<size_t>(n);
-  view.nzmax = nzmax;
-  view.p = colptr;
-  view.i = rowind;
-  view.x = values;
-  view.stype = -1;
-  view.itype = CHOLMOD_LONG;
-  view.xtype = values ? CHOLMOD_REAL : CHOLMOD_PATTERN;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
-  return view;
-}
-
 // Fill-reducing order by METIS on the graph of supervariables (runs of consecutive equations
 // with one pattern, like the translations of a shell node): a graph 3-6 times smaller, ordered in
 // a fraction of the time with the quality METIS reaches on the equation graph (which it
@@ -205,7 +187,7 @@ std::vector<int64_t> supervariable_order(const std::vector<int64_t>& colptr, con
     }
     p[t + 1] = static_cast<int64_t>(i.size());
   }
-  cholmod_sparse graph = lower_view(ns, std::max<size_t>(1, i.size()), p.data(), i.data(), nullptr);
+  cholmod_sparse graph = cholesky_detail::lower_view(ns, std::max<size_t>(1, i.size()), p.data(), i.data(), nullptr);
   std::vector<int64_t> order(ns);
   if (!cholmod_l_metis(&graph, nullptr, 0, 0, order.data(), &c)) throw_cholmod(c, "METIS ordering");
 
@@ -228,7 +210,7 @@ void SparseCholesky::Impl::analyse(const LowerCsc& a, const std::vector<std::pai
   std::vector<double> values;
   merge_pattern(a, extra_pattern, colptr, rowind, values);
 
-  cholmod_sparse matrix = lower_view(a.n, rowind.size(), colptr.data(), rowind.data(), values.data());
+  cholmod_sparse matrix = cholesky_detail::lower_view(a.n, rowind.size(), colptr.data(), rowind.data(), values.data());
 
   auto start = Clock::now();
   const std::array<uint64_t, 2> key = pattern_key(a.n, colptr, rowind);

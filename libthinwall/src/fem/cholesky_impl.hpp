@@ -105,6 +105,24 @@ inline double inversion_step_flops(double nc, double r) {
 // (cholesky_analysis.cpp).
 struct SymbolicAnalysis;
 
+// A CHOLMOD view (no copy) of a sorted, packed lower triangle with int64 indices; values NULL
+// makes it a pattern.
+inline cholmod_sparse lower_view(int64_t n, size_t nzmax, int64_t* colptr, int64_t* rowind, double* values) {
+  cholmod_sparse view{};
+  view.nrow = view.ncol = static_cast<size_t>(n);
+  view.nzmax = nzmax;
+  view.p = colptr;
+  view.i = rowind;
+  view.x = values;
+  view.stype = -1;
+  view.itype = CHOLMOD_LONG;
+  view.xtype = values ? CHOLMOD_REAL : CHOLMOD_PATTERN;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
 }  // namespace cholesky_detail
 
 struct SparseCholesky::Impl {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "base/error.hpp"
+#include "fem/cholesky_impl.hpp"
 
 namespace tw::fem {
 
@@ -19,19 +20,7 @@ struct IndefiniteFactor::Impl {
   int32_t n = 0;
   int32_t negative = 0;
   cholmod_sparse view() {
-    cholmod_sparse a{};
-    a.nrow = a.ncol = static_cast<size_t>(n);
-    a.nzmax = values.size();
-    a.p = colptr.data();
-    a.i = rowind.data();
-    a.x = values.data();
-    a.stype = -1;  // lower triangle
-    a.itype = CHOLMOD_LONG;
-    a.xtype = CHOLMOD_REAL;
-    a.dtype = CHOLMOD_DOUBLE;
-    a.sorted = 1;
-    a.packed = 1;
-    return a;
+    return cholesky_detail::lower_view(n, values.size(), colptr.data(), rowind.data(), values.data());
   }
 };
 

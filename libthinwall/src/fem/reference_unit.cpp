@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/error.hpp"
+#include "fem/cholesky_impl.hpp"
 
 namespace tw::fem {
 
@@ -17,18 +18,7 @@ ReferenceFactorization time_reference_factorization(const Model& model, int thre
                                         model_dofs(model), 0.0, threads);
   std::vector<int64_t> colptr(k.colptr.begin(), k.colptr.end()), rowind(k.rowind.begin(), k.rowind.end());
   std::vector<double> values = k.values;
-  cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<size_t>(k.n);
-  a.nzmax = values.size();
-  a.p = colptr.data();
-  a.i = rowind.data();
-  a.x = values.data();
-  a.stype = -1;
-  a.itype = CHOLMOD_LONG;
-  a.xtype = CHOLMOD_REAL;
-  a.dtype = CHOLMOD_DOUBLE;
-  a.sorted = 1;
-  a.packed = 1;
+  cholmod_sparse a = cholesky_detail::lower_view(k.n, values.size(), colptr.data(), rowind.data(), values.data());
 
   cholmod_common c;
   cholmod_l_start(&c);
