@@ -24,8 +24,7 @@ int main() {
   std::printf("| vertices | assembly s (2 threads) | assembly s (1 thread) | symbolic s | numeric s | nnz(K) | nnz(L) |\n|---|---|---|---|---|---|---|\n");
   for (int target : {2000, 12000, 50000}) {
     const tw::MeshPtr mesh = cylinder(target);
-    tw_model_options o;
-    tw_model_options_default(&o);
+    tw::fem::ModelOptions o;
     const tw::fem::ModelPtr model = tw::fem::build_model(mesh, o, nullptr, nullptr);
     // Single-threaded assembly of the same system, for the parallel speed-up.
     std::vector<char> fixed(6 * mesh->vertex_count(), 0);
@@ -36,7 +35,7 @@ int main() {
                                 {model->material.youngs_modulus, model->material.poisson_ratio},
                                 tw::fem::number_dofs(mesh->vertex_count(), fixed), 0.0, 1);
     const double serial = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const tw_model_info& i = model->info;
+    const tw::fem::ModelInfo& i = model->info;
     std::printf("| %d | %.3f | %.3f | %.3f | %.3f | %lld | %lld |\n", i.vertices, i.assembly_seconds, serial,
                 i.symbolic_seconds, i.numeric_seconds, static_cast<long long>(i.nnz_stiffness),
                 static_cast<long long>(i.nnz_factor));

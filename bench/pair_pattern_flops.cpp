@@ -49,11 +49,9 @@ int main(int argc, char** argv) {
   tw::Vertices vertices;
   tw::Faces faces;
   tw::read_mesh_file(argv[1], 1.0, vertices, faces);
-  tw_mesh_options mesh_options;
-  tw_mesh_options_default(&mesh_options);
+  tw::MeshOptions mesh_options;
   const tw::MeshPtr mesh = tw::build_mesh(vertices, faces, mesh_options, argv[1]);
-  tw_model_options o;
-  tw_model_options_default(&o);
+  tw::fem::ModelOptions o;
   if (argc > 2) o.antipodes.max_pinch_width = std::atof(argv[2]);
   const tw::fem::ModelPtr model = tw::fem::build_model(mesh, o, nullptr, nullptr);
   const tw::fem::LowerCsc k = tw::fem::assemble_stiffness(

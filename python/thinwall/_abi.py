@@ -173,6 +173,7 @@ class StiffnessOptions(_Struct):
 
 
 # ---- scores and grasps: structs
+# Score weights, ranking options and one ranked grasp.
 class ScoreOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("force", c_double), ("w_d", c_double),
                 ("w_n", c_double), ("w_c", c_double), ("w_h", c_double),
@@ -196,7 +197,7 @@ class Grasp(_Struct):
                 ("force_min", c_double), ("force_max", c_double), ("feasible", c_int32),
                 ("vertex", c_int32 * 2), ("joint_count", c_int32), ("nonlinear", c_int32),
                 ("buckles_below_grip_force", c_int32), ("limit_force", c_double),
-                ("force_max_linear", c_double)]
+                ("force_max_linear", c_double), ("grasp_frame", c_double * 16)]
 
 
 class NonlinearWindowOptions(_Struct):
@@ -205,6 +206,7 @@ class NonlinearWindowOptions(_Struct):
 
 
 # ---- gripper, plugins, planner: structs
+# Gripper loading and description, plugin info and contact queries, planner options.
 class GripperOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("config_path", c_char_p), ("package_path", c_char_p),
                 ("ignore_self_collision", c_int)]
@@ -256,7 +258,8 @@ class PlanOptions(_Struct):
                 ("max_pairs", c_int32), ("threads", c_int), ("ground", c_int)]
 
 
-# ---- hands (issue 12): structs
+# ---- hands: structs
+# Options of the hand planner.
 class HandPlanOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("scores", ScoreOptions), ("approaches", c_int32),
                 ("rolls", c_int32), ("spreads", c_int32), ("depths", c_int32),
@@ -274,11 +277,13 @@ PLUGIN_FOUND_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_char_p, POINTER(PluginInfo
 _STATUS = "status"
 _FUNCTIONS = [
     # ---- version and errors
+    # Which library runs, and the message of the last failure.
     ("tw_version", [], c_int),
     ("tw_version_string", [], c_char_p),
     ("tw_last_error", [], c_char_p),
     ("tw_status_name", [c_int], c_char_p),
     # ---- mesh
+    # Loading, cleaning, remeshing, views, neighbourhoods and antipodes.
     ("tw_mesh_options_default", [POINTER(MeshOptions)], None),
     ("tw_mesh_load", [c_char_p, POINTER(MeshOptions), POINTER(c_void_p)], _STATUS),
     ("tw_mesh_create", [c_double_p, c_int32, c_int32_p, c_int32, POINTER(MeshOptions),
@@ -300,9 +305,11 @@ _FUNCTIONS = [
     ("tw_mesh_antipodes", [c_void_p, POINTER(AntipodeOptions), c_int32_p, c_double_p,
                            c_double_p, c_int32_p], _STATUS),
     # ---- materials and model
+    # Material presets and the factored shell model.
     ("tw_material_preset", [c_char_p, c_double_p, c_double_p, c_double_p], _STATUS),
     ("tw_material_names", [], c_char_p),
-    # ---- solid walls and mid-surfaces (issue 15)
+    # ---- solid walls and mid-surfaces
+    # Wall analysis and the mid-surface a shell model is built on.
     ("tw_wall_options_default", [POINTER(WallOptions)], None),
     ("tw_mesh_walls", [c_void_p, POINTER(WallOptions), c_double_p, c_int32_p, POINTER(WallReport)],
      _STATUS),
@@ -322,6 +329,7 @@ _FUNCTIONS = [
     ("tw_model_coupling", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p, c_double_p],
      _STATUS),
     # ---- nonlinear pinch curve
+    # Force-deflection curve of one paired pinch.
     ("tw_pinch_curve_options_default", [POINTER(PinchCurveOptions)], None),
     ("tw_model_pinch_curve", [c_void_p, c_int32, POINTER(PinchCurveOptions), PROGRESS_FN, c_void_p,
                               POINTER(c_void_p)], _STATUS),
@@ -333,6 +341,7 @@ _FUNCTIONS = [
     ("tw_pinch_curve_negative_pivots", [c_void_p, POINTER(c_int32_p)], _STATUS),
     ("tw_pinch_curve_notes", [c_void_p, POINTER(c_char_p)], _STATUS),
     # ---- stiffness map
+    # Per-vertex stiffness, its views and its cache files.
     ("tw_stiffness_options_default", [POINTER(StiffnessOptions)], None),
     ("tw_stiffness_map_compute", [c_void_p, POINTER(StiffnessOptions), PROGRESS_FN, c_void_p,
                                   POINTER(c_void_p)], _STATUS),
@@ -352,6 +361,7 @@ _FUNCTIONS = [
     ("tw_stiffness_map_compliance", [c_void_p, POINTER(c_double_p)], _STATUS),
     ("tw_stiffness_map_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
     # ---- scores and grasps
+    # Score maps, point-contact ranking and the accessors of a grasp set.
     ("tw_score_options_default", [POINTER(ScoreOptions)], None),
     ("tw_score_maps", [c_void_p, POINTER(ScoreOptions), c_double_p, c_double_p, c_double_p,
                        c_double_p, c_double_p], _STATUS),
@@ -363,12 +373,14 @@ _FUNCTIONS = [
     ("tw_grasp_set_joints", [c_void_p, c_int32, c_int32_p, POINTER(POINTER(c_char_p)),
                              POINTER(c_double_p)], _STATUS),
     ("tw_grasp_set_provenance", [c_void_p, POINTER(c_char_p)], _STATUS),
-    # ---- gripper, plugins, planner
+    # ---- grasps: higher-order force window
+    # The nonlinear pinch curve applied to the first grasps of a set.
     ("tw_nonlinear_window_options_default", [POINTER(NonlinearWindowOptions)], None),
     ("tw_grasp_set_nonlinear_window", [c_void_p, c_void_p, POINTER(NonlinearWindowOptions),
                                        PROGRESS_FN, c_void_p, POINTER(c_void_p)], _STATUS),
     ("tw_grasp_set_curve", [c_void_p, c_int32, POINTER(c_void_p)], _STATUS),
-    # ---- gripper, plugins, planner (issue 5)
+    # ---- gripper, plugins, planner
+    # URDF grippers, contact-patch plugins and the gripper planner.
     ("tw_gripper_options_default", [POINTER(GripperOptions)], None),
     ("tw_gripper_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),
     ("tw_gripper_release", [c_void_p], None),
@@ -396,7 +408,8 @@ _FUNCTIONS = [
     ("tw_plan_options_default", [POINTER(PlanOptions)], None),
     ("tw_plan", [c_void_p, c_void_p, POINTER(PlanOptions), PROGRESS_FN, c_void_p,
                  POINTER(c_void_p)], _STATUS),
-    # ---- hands (issue 12)
+    # ---- hands
+    # Multi-finger hands: closing, distances, planning, epsilon.
     ("tw_hand_load", [c_char_p, POINTER(GripperOptions), POINTER(c_void_p)], _STATUS),
     ("tw_hand_release", [c_void_p], None),
     ("tw_hand_describe", [c_void_p, POINTER(c_char_p)], _STATUS),
@@ -418,7 +431,8 @@ _FUNCTIONS = [
                           c_double_p], _STATUS),
     ("tw_model_contact_deformation", [c_void_p, c_int32, c_int32_p, c_double_p, c_double_p,
                                       c_double_p], _STATUS),
-    # ---- BLAS kernel (issue 9)
+    # ---- BLAS kernel and reference timing
+    # Which BLAS runs, and the factorization other timings are stated against.
     ("tw_blas_get_info", [c_double, POINTER(BlasInfo)], _STATUS),
     ("tw_model_time_reference", [c_void_p, POINTER(ReferenceFactorization)], _STATUS),
 ]

@@ -26,7 +26,8 @@ def _finite_or_none(value: float):
 @dataclass(frozen=True, eq=False)
 class Grasp:
     """One ranked grasp; arrays of two rows are (finger 1, finger 2). SI units."""
-    pose: np.ndarray           # 4 x 4 homogeneous transform in the object frame
+    pose: np.ndarray           # 4 x 4 pose of the gripper's root link in the object frame
+                               # (point tips have no root link: their grasp frame)
     width: float               # opening |contact 2 - contact 1| (m)
     contacts: np.ndarray       # 2 x 3 contact points (m)
     normals: np.ndarray        # 2 x 3 outward unit surface normals at the contacts
@@ -53,6 +54,7 @@ class Grasp:
     limit_force: float = math.inf  # first limit / bifurcation force on the curve (N)
     force_max_linear: float = math.nan  # the linear window's upper end (N)
     curve: object = None       # the thinwall.PinchCurve of the contact pair
+    grasp_frame: np.ndarray = None  # 4 x 4 grasp frame (contact midpoint, x closing, z approach)
 
     @property
     def approach(self) -> np.ndarray:
@@ -75,12 +77,14 @@ class Grasp:
                    buckles_below_grip_force=bool(g.buckles_below_grip_force),
                    limit_force=g.limit_force if g.nonlinear else math.inf,
                    force_max_linear=g.force_max_linear if g.nonlinear else g.force_max,
-                   curve=curve)
+                   curve=curve, grasp_frame=array(g.grasp_frame, (4, 4)))
 
     def to_dict(self) -> dict:
         """Plain JSON-ready values (lists and floats; an infinite force bound becomes None)."""
         return {
-            "pose": self.pose.tolist(), "width": self.width, "contacts": self.contacts.tolist(),
+            "pose": self.pose.tolist(),
+            **({"grasp_frame": self.grasp_frame.tolist()} if self.grasp_frame is not None else {}),
+            "width": self.width, "contacts": self.contacts.tolist(),
             "normals": self.normals.tolist(), "centre": self.centre.tolist(),
             "axis": self.axis.tolist(), "approach": self.approach.tolist(),
             "scores": {"S_d": self.S_d, "S_n": self.S_n, "S_c": self.S_c, "S_h": self.S_h,

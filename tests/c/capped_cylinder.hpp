@@ -31,9 +31,7 @@ inline tw::MeshPtr capped_cylinder(double r, double h, int around, int rings, co
     f.row(k++) << bottom, at(i + 1, 0), at(i, 0);
     f.row(k++) << top, at(i, rings), at(i + 1, rings);
   }
-  tw_mesh_options o;
-  tw_mesh_options_default(&o);
-  return tw::build_mesh(v, f, o, source);
+  return tw::build_mesh(v, f, tw::MeshOptions{}, source);
 }
 
 }  // namespace tw_test

@@ -293,7 +293,7 @@ TEST(Cholesky, NegativePivotIsRefusedNamingTheEquation) {
     SparseCholesky f(lower_of(a), {}, 1);
     FAIL() << "an indefinite matrix was factored";
   } catch (const tw::fem::NotPositiveDefinite& e) {
-    EXPECT_EQ(e.status(), TW_ERR_SINGULAR);
+    EXPECT_EQ(e.status(), tw::Status::singular);
     EXPECT_EQ(e.equation(), 17) << e.what();
     EXPECT_NE(std::string(e.what()).find("equation 17"), std::string::npos) << e.what();
   }
@@ -326,14 +326,14 @@ TEST(Cholesky, MalformedInputIsRefused) {
       SparseCholesky f(*bad, {}, 1);
       FAIL() << "malformed matrix accepted";
     } catch (const tw::Error& e) {
-      EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT) << e.what();
+      EXPECT_EQ(e.status(), tw::Status::invalid_argument) << e.what();
     }
   }
   try {
     SparseCholesky f(good, {{0, 10}}, 1);
     FAIL() << "out-of-range extra pattern accepted";
   } catch (const tw::Error& e) {
-    EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT) << e.what();
+    EXPECT_EQ(e.status(), tw::Status::invalid_argument) << e.what();
   }
 }
 
@@ -360,7 +360,7 @@ TEST(Cholesky, EntryOutsideThePatternIsRefused) {
           f.inverse_entries({{i, j}}, 1);
           FAIL() << "entry outside the pattern accepted";
         } catch (const tw::Error& e) {
-          EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT);
+          EXPECT_EQ(e.status(), tw::Status::invalid_argument);
         }
         return;
       }
@@ -377,6 +377,6 @@ TEST(Cholesky, ProgressIsReportedAndCancellationPropagates) {
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_THROW(f.inverse_entries({{0, 0}}, 2,
-                                 [](double) { throw tw::Error(TW_ERR_CANCELLED, "cancelled"); }),
+                                 [](double) { throw tw::Error(tw::Status::cancelled, "cancelled"); }),
                tw::Error);
 }

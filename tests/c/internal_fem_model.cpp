@@ -69,8 +69,7 @@ TEST(ShellAssembly, CompressedColumnsEqualTheDenseSumWithEliminatedAndPinnedDofs
 
 TEST(ShellModel, BaseFixtureSolveMatchesADenseSolveAndPartnersLieInTheFactorPattern) {
   const tw::MeshPtr mesh = small_bottle();
-  tw_model_options o;
-  tw_model_options_default(&o);
+  tw::fem::ModelOptions o;
   const tw::fem::ModelPtr model = tw::fem::build_model(mesh, o, nullptr, nullptr);
   const int32_t nv = mesh->vertex_count();
   int pairs = 0;
@@ -110,9 +109,8 @@ TEST(ShellModel, BaseFixtureSolveMatchesADenseSolveAndPartnersLieInTheFactorPatt
 TEST(ShellModel, FreeFixtureEqualsTheMassOrthogonalSolutionOfTheBorderedSystem) {
   // Inertia relief: K u + M R lambda = P^T f, R^T M u = 0, solved densely on the unsupported K.
   const tw::MeshPtr mesh = small_bottle();
-  tw_model_options o;
-  tw_model_options_default(&o);
-  o.fixture = TW_FIXTURE_FREE;
+  tw::fem::ModelOptions o;
+  o.fixture = tw::fem::kFixtureFree;
   const tw::fem::ModelPtr model = tw::fem::build_model(mesh, o, nullptr, nullptr);
   const int32_t nv = mesh->vertex_count(), n = 6 * nv;
   const Eigen::MatrixXd k = dense(tw::fem::assemble_stiffness(mesh->vertices, mesh->faces, model->thickness,

@@ -39,11 +39,9 @@ const Cylinder& cylinder() {
   static const Cylinder c = [] {
     Cylinder out;
     out.mesh = tw_test::capped_cylinder(0.03, 0.1, 48, 16, "cylinder");
-    tw_model_options o;
-    tw_model_options_default(&o);
+    tw::fem::ModelOptions o;
     out.model = tw::fem::build_model(out.mesh, o, nullptr, nullptr);
-    tw_stiffness_options so;
-    tw_stiffness_options_default(&so);
+    tw::fem::StiffnessOptions so;
     out.map = tw::fem::compute_stiffness_map(*out.model, so, nullptr, nullptr);
     return out;
   }();
@@ -130,7 +128,7 @@ TEST(Hand, ParallelJawUrdfIsNotAHandAndAMissingOverrideIsNamed) {
     tw::gripper::load_hand(tw_test::asset(kBarrett), o);
     FAIL() << "a missing override file must be refused";
   } catch (const tw::Error& e) {
-    EXPECT_EQ(e.status(), TW_ERR_IO);
+    EXPECT_EQ(e.status(), tw::Status::io);
     EXPECT_NE(std::string(e.what()).find("missing.json"), std::string::npos) << e.what();
   }
 }
@@ -166,7 +164,7 @@ TEST(MultiContact, TwoContactsAtAVertexAndItsAntipodeEqualTheMapsPairedResultTo1
   const auto& c = cylinder();
   const int32_t x = wall_vertex(*c.mesh, 0.05, 0.3), y = c.map->partner[x];
   ASSERT_GE(y, 0);
-  ASSERT_EQ(c.map->rule[x], TW_ANTIPODE_NORMAL);
+  ASSERT_EQ(c.map->rule[x], tw::kAntipodeNormal);
   const std::vector<tw::grasp::SurfacePoint> points = {at_vertex(*c.mesh, x), at_vertex(*c.mesh, y)};
   const auto d = tw::grasp::deform(*c.model, points, tw::grasp::equal_normal_forces(points, c.map->force));
   const Eigen::Vector3d ux(&c.map->displacement[3 * size_t(x)]), uy(&c.map->partner_displacement[3 * size_t(x)]);

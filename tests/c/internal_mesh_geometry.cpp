@@ -17,14 +17,9 @@ namespace {
 
 using tw_test::max_edge;
 
-tw_antipode_options default_antipode_options(int pinch = TW_PINCH_AUTO) {
-  tw_antipode_options o{};
-  o.struct_size = sizeof o;
+tw::AntipodeOptions default_antipode_options(int pinch = tw::kPinchAuto) {
+  tw::AntipodeOptions o;
   o.pinch = pinch;
-  o.up[2] = 1.0;
-  o.min_distance = 0;
-  o.max_angle_deg = 90;
-  o.max_pinch_width = 0.15;
   return o;
 }
 
@@ -34,7 +29,7 @@ struct Antipodes {
   Eigen::Vector3d hit(Eigen::Index i) const { return {point[3 * i], point[3 * i + 1], point[3 * i + 2]}; }
 };
 
-Antipodes antipodes(const tw::Mesh& mesh, int pinch = TW_PINCH_AUTO) {
+Antipodes antipodes(const tw::Mesh& mesh, int pinch = tw::kPinchAuto) {
   const std::size_t nv = std::size_t(mesh.vertex_count());
   Antipodes a{std::vector<int32_t>(nv), std::vector<int32_t>(nv), std::vector<double>(3 * nv), std::vector<double>(nv)};
   tw::compute_antipodes(mesh, default_antipode_options(pinch), a.partner.data(), a.point.data(), a.distance.data(),
@@ -50,7 +45,7 @@ TEST(MeshAntipodes, SphereMatchesOppositePoint) {
   const Antipodes a = antipodes(mesh);
   double worst_hit = 0, worst_partner = 0, worst_distance = 0;
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
-    ASSERT_EQ(a.rule[i], TW_ANTIPODE_NORMAL) << "vertex " << i;
+    ASSERT_EQ(a.rule[i], tw::kAntipodeNormal) << "vertex " << i;
     const Eigen::Vector3d x = mesh.vertices.row(i);
     worst_hit = std::max(worst_hit, (a.hit(i) + x).norm());
     worst_partner = std::max(worst_partner, (mesh.vertices.row(a.partner[i]).transpose() + x).norm());
@@ -75,7 +70,7 @@ TEST(MeshAntipodes, ClosedCylinderMatchesAcrossTheAxis) {
     const double r = std::hypot(x.x(), x.y());
     const bool on_side = std::abs(r - radius) < 1e-9 && x.z() > 1e-9 && x.z() < height - 1e-9;
     const bool on_cap = r < radius - 1e-9;
-    EXPECT_EQ(a.rule[i], TW_ANTIPODE_NORMAL) << "vertex " << i << " at " << x.transpose();
+    EXPECT_EQ(a.rule[i], tw::kAntipodeNormal) << "vertex " << i << " at " << x.transpose();
     Eigen::Vector3d expected;
     if (on_side) {
       expected << -x.x(), -x.y(), x.z();
@@ -101,9 +96,9 @@ TEST(MeshAntipodes, OpenCupTopFallsBackToHorizontalPinch) {
   const double r0 = 0.03, height = 0.1, alpha = 5.7 * M_PI / 180;
   const tw::Mesh mesh = tw_test::open_cup(r0, height, alpha, 64, 10, 34);
   const double h = max_edge(mesh.vertices, mesh.faces);
-  const Antipodes autop = antipodes(mesh, TW_PINCH_AUTO);
-  const Antipodes normal = antipodes(mesh, TW_PINCH_NORMAL);
-  const Antipodes horizontal = antipodes(mesh, TW_PINCH_HORIZONTAL);
+  const Antipodes autop = antipodes(mesh, tw::kPinchAuto);
+  const Antipodes normal = antipodes(mesh, tw::kPinchNormal);
+  const Antipodes horizontal = antipodes(mesh, tw::kPinchHorizontal);
   int escaping = 0, crossing = 0, base = 0;
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
     const Eigen::Vector3d x = mesh.vertices.row(i);
@@ -111,7 +106,7 @@ TEST(MeshAntipodes, OpenCupTopFallsBackToHorizontalPinch) {
     if (x.z() < 1e-9) {
       // Base: -n points up and out through the opening; no horizontal direction either.
       if (r < r0 - 1e-9) {
-        EXPECT_EQ(autop.rule[i], TW_ANTIPODE_NONE) << "base vertex " << i;
+        EXPECT_EQ(autop.rule[i], tw::kAntipodeNone) << "base vertex " << i;
         EXPECT_EQ(autop.partner[i], -1);
         EXPECT_TRUE(std::isnan(autop.distance[i]));
         ++base;
@@ -125,17 +120,17 @@ TEST(MeshAntipodes, OpenCupTopFallsBackToHorizontalPinch) {
     const double margin = 0.001;  // metres of hit height around the rim: faceting, float rays
     if (z_hit < height - margin) {
       ++crossing;
-      EXPECT_EQ(autop.rule[i], TW_ANTIPODE_NORMAL) << "z " << x.z();
+      EXPECT_EQ(autop.rule[i], tw::kAntipodeNormal) << "z " << x.z();
       EXPECT_NEAR(autop.hit(i).z(), z_hit, 0.25 * h);
     } else if (z_hit > height + margin) {
       ++escaping;
-      EXPECT_EQ(normal.rule[i], TW_ANTIPODE_NONE) << "z " << x.z();
-      EXPECT_EQ(autop.rule[i], TW_ANTIPODE_HORIZONTAL) << "z " << x.z();
+      EXPECT_EQ(normal.rule[i], tw::kAntipodeNone) << "z " << x.z();
+      EXPECT_EQ(autop.rule[i], tw::kAntipodeHorizontal) << "z " << x.z();
       EXPECT_LT((autop.hit(i) - across).norm(), 0.25 * h);
       EXPECT_LT((mesh.vertices.row(autop.partner[i]).transpose() - across).norm(), 0.75 * h);
     }
     // The horizontal rule alone pinches every wall vertex across the axis.
-    EXPECT_EQ(horizontal.rule[i], TW_ANTIPODE_HORIZONTAL) << "z " << x.z();
+    EXPECT_EQ(horizontal.rule[i], tw::kAntipodeHorizontal) << "z " << x.z();
     EXPECT_LT((horizontal.hit(i) - across).norm(), 0.25 * h);
   }
   // About the top 8 mm escape (DESIGN.md §5): a handful of rings of 3 mm.
@@ -163,11 +158,11 @@ TEST(MeshAntipodes, RolledRimUsesHorizontalPinchOrNone) {
     const double towards_axis = mesh.normals.row(i).transpose().dot(radial);
     if (towards_axis > 0.2) {
       ++inner;
-      EXPECT_NE(a.rule[i], TW_ANTIPODE_NONE) << "curl vertex at r " << r << " z " << x.z();
+      EXPECT_NE(a.rule[i], tw::kAntipodeNone) << "curl vertex at r " << r << " z " << x.z();
       EXPECT_GT(a.distance[i], 2 * r1 * 0.9);
     } else if (towards_axis < -0.2) {
       ++outer;
-      EXPECT_EQ(a.rule[i], TW_ANTIPODE_NONE) << "curl vertex at r " << r << " z " << x.z();
+      EXPECT_EQ(a.rule[i], tw::kAntipodeNone) << "curl vertex at r " << r << " z " << x.z();
     }
   }
   EXPECT_GT(inner, 64 * 2);
@@ -234,7 +229,7 @@ TEST(MeshNeighbours, RefusesBadRadius) {
       tw::radius_neighbours(mesh, bad);
       ADD_FAILURE() << "radius " << bad << " was accepted";
     } catch (const tw::Error& e) {
-      EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT);
+      EXPECT_EQ(e.status(), tw::Status::invalid_argument);
       EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos);
     }
   }
@@ -351,20 +346,20 @@ TEST(MeshRemesh, RefusesBadInput) {
     } catch (const tw::Error& e) {
       return e.status();
     }
-    return TW_OK;
+    return tw::Status::ok;
   };
   tw::Vertices v1 = v;
   tw::Faces f1 = f;
-  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.0, 5, 60); }), TW_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 0, 60); }), TW_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 5, -3); }), TW_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.0, 5, 60); }), tw::Status::invalid_argument);
+  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 0, 60); }), tw::Status::invalid_argument);
+  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 5, -3); }), tw::Status::invalid_argument);
   f1(3, 1) = 99;
-  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 5, 60); }), TW_ERR_MESH);
+  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(v1, f1, 0.01, 5, 60); }), tw::Status::mesh);
   tw::Vertices flat(3, 3);
   flat << 0, 0, 0, 0.01, 0, 0, 0.02, 0, 0;  // collinear: zero area
   tw::Faces one(1, 3);
   one << 0, 1, 2;
-  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(flat, one, 0.01, 5, 60); }), TW_ERR_MESH);
+  EXPECT_EQ(status_of([&] { tw::remesh_isotropic(flat, one, 0.01, 5, 60); }), tw::Status::mesh);
 }
 
 }  // namespace

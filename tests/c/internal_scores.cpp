@@ -17,9 +17,8 @@ namespace {
 using tw::Mesh;
 using Surface = std::function<Eigen::Vector3d(double, double)>;
 
-tw_score_options defaults() {
-  tw_score_options o;
-  tw_score_options_default(&o);
+tw::score::ScoreOptions defaults() {
+  tw::score::ScoreOptions o;
   return o;
 }
 
@@ -98,11 +97,11 @@ Mesh sphere_cap(double r, double a, int n) {
 }
 
 // S_c's principal value on the patch at vertex v with the default options.
-tw::score::Quadric fit_at(const Mesh& m, int v, const tw_score_options& o = defaults()) {
+tw::score::Quadric fit_at(const Mesh& m, int v, const tw::score::ScoreOptions& o = defaults()) {
   return tw::score::surface_features(m, o).quadric[v];
 }
 
-double paper_S_d(double s, const tw_score_options& o) {
+double paper_S_d(double s, const tw::score::ScoreOptions& o) {
   return -0.5 * std::tanh(o.w_d * (1.0 / s * o.force / o.delta_max - 1.0)) + 0.5;
 }
 
@@ -171,7 +170,7 @@ TEST(Scores, CylinderCurvatureAndUnits) {
   const auto maps = tw::score::score_maps(m, std::vector<double>(m.vertex_count(), 1e4), defaults());
   EXPECT_NEAR(maps.S_c[v], 1 + 5 * expected, 0.03 * 5 * std::abs(expected));  // 1 - 5/60 = 0.917
   // In metres the same fit is 1000x larger: S_c clips to 0.
-  tw_score_options metres = defaults();
+  tw::score::ScoreOptions metres = defaults();
   metres.curvature_unit = 1.0;
   EXPECT_NEAR(fit_at(m, v, metres).k_min, 1e3 * q.k_min, 1e-9 * std::abs(1e3 * q.k_min));
   EXPECT_EQ(tw::score::score_maps(m, std::vector<double>(m.vertex_count(), 1e4), metres).S_c[v], 0.0);
@@ -219,7 +218,7 @@ TEST(Scores, SaddlePrincipalValuesAreRotationInvariant) {
 
 TEST(Scores, DeformationScoreIsThePapersTanh) {
   const Mesh m = plane();
-  const tw_score_options o = defaults();
+  const tw::score::ScoreOptions o = defaults();
   const double F = o.force, dmax = o.delta_max;
   const std::vector<double> chosen = {F / dmax, 2 * F / dmax, F / (2 * dmax), 10 * F / dmax, 500.0, 5000.0};
   std::vector<double> s(m.vertex_count(), std::numeric_limits<double>::infinity());
@@ -231,14 +230,14 @@ TEST(Scores, DeformationScoreIsThePapersTanh) {
   EXPECT_EQ(maps.S_d[chosen.size()], 0.0);  // unknown stiffness
   EXPECT_NEAR(maps.S_d[chosen.size() + 1], 0.5 + 0.5 * std::tanh(5.0), 1e-15);  // rigid vertex
   // A larger grasp force moves the same vertex down the tanh.
-  tw_score_options twice = o;
+  tw::score::ScoreOptions twice = o;
   twice.force = 2 * F;
   EXPECT_NEAR(tw::score::score_maps(m, s, twice).S_d[1], 0.5, 1e-15);
 }
 
 TEST(Scores, HeightScoreIsLinearAlongUp) {
   const Mesh m = cylinder(0.03, 0.12, 60, 24);
-  tw_score_options o = defaults();
+  tw::score::ScoreOptions o = defaults();
   const auto maps = tw::score::score_maps(m, std::vector<double>(m.vertex_count(), 1e4), o);
   for (int v = 0; v < m.vertex_count(); ++v)
     EXPECT_NEAR(maps.S_h[v], 0.5 + 0.5 * m.vertices(v, 2) / 0.12, 1e-12);
@@ -252,7 +251,7 @@ TEST(Scores, HeightScoreIsLinearAlongUp) {
 
 TEST(Scores, EveryComponentIsClippedToTheUnitInterval) {
   const Mesh m = cylinder(0.01, 0.06, 64, 60);
-  tw_score_options o = defaults();
+  tw::score::ScoreOptions o = defaults();
   o.w_n = 3.0;   // S_n would reach 3
   o.w_c = 500;   // S_c would be far below 0
   o.w_h = 2.0;   // S_h would be -1 at the bottom
@@ -273,19 +272,21 @@ TEST(Scores, EveryComponentIsClippedToTheUnitInterval) {
 }
 
 TEST(Scores, BadOptionsAreRefusedByName) {
-  tw_score_options o = defaults();
+  tw_score_options c_defaults;
+  tw_score_options_default(&c_defaults);
+  tw_score_options o = c_defaults;
   o.radius = -1;
   try {
     tw::capi::check_score_options(o, "test");
     FAIL() << "a negative radius was accepted";
   } catch (const tw::Error& e) {
-    EXPECT_EQ(e.status(), TW_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(e.status(), tw::Status::invalid_argument);
     EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos) << e.what();
   }
-  o = defaults();
+  o = c_defaults;
   o.up[2] = 0;
   EXPECT_THROW(tw::capi::check_score_options(o, "test"), tw::Error);
-  o = defaults();
+  o = c_defaults;
   o.delta_max = std::nan("");
   EXPECT_THROW(tw::capi::check_score_options(o, "test"), tw::Error);
 }
@@ -316,7 +317,7 @@ TEST(Scores, EveryMapIsInvariantUnderRigidMotion) {
     moved.normals.row(v) = (R * m.normals.row(v).transpose()).transpose();
   }
   for (int mode : {TW_NEIGHBOURHOOD_PATCH, TW_NEIGHBOURHOOD_BALL}) {
-    tw_score_options o = defaults(), mo = defaults();
+    tw::score::ScoreOptions o = defaults(), mo = defaults();
     o.neighbourhood = mo.neighbourhood = mode;
     const Eigen::Vector3d up = R * Eigen::Vector3d::UnitZ();
     for (int k = 0; k < 3; ++k) mo.up[k] = up[k];
@@ -365,15 +366,14 @@ tw::fem::StiffnessMap cylinder_map(double radius = 0.03, double force = 10.0) {
   return map;
 }
 
-tw_rank_options rank_defaults() {
-  tw_rank_options o;
-  tw_rank_options_default(&o);
+tw::grasp::RankOptions rank_defaults() {
+  tw::grasp::RankOptions o;
   return o;
 }
 
 TEST(PointContacts, OneCandidatePerUnorderedPairWithinWidth) {
   const auto map = cylinder_map();
-  tw_rank_options o = rank_defaults();
+  tw::grasp::RankOptions o = rank_defaults();
   o.top = 0;
   o.nms_distance = 0;
   o.feasible_only = 0;
@@ -395,14 +395,14 @@ TEST(PointContacts, OneCandidatePerUnorderedPairWithinWidth) {
 
 TEST(PointContacts, PairScoresFollowTheComponents) {
   const auto map = cylinder_map(0.03, 4.0);  // the map's own force differs from F_G = 10 N
-  tw_rank_options o = rank_defaults();
+  tw::grasp::RankOptions o = rank_defaults();
   o.top = 0;
   o.nms_distance = 0;
   o.feasible_only = 0;
   const auto set = tw::grasp::rank_point_contacts(map, o);
   const auto features = tw::score::surface_features(*map.mesh, o.scores);
   for (const auto& gr : set.grasps) {
-    const tw_grasp& g = gr.data;
+    const tw::grasp::GraspValues& g = gr.data;
     const int x = g.vertex[0], y = g.vertex[1];
     // Deformation: the larger |u| of the pair, scaled linearly from the map's force to F_G.
     EXPECT_NEAR(g.deformation, 10.0 / map.stiffness[x], 1e-12);
@@ -435,7 +435,7 @@ TEST(PointContacts, PairScoresFollowTheComponents) {
 
 TEST(PointContacts, SuppressionKeepsADiverseTop) {
   const auto map = cylinder_map();
-  tw_rank_options o = rank_defaults();
+  tw::grasp::RankOptions o = rank_defaults();
   o.feasible_only = 0;
   o.top = 8;
   const auto set = tw::grasp::rank_point_contacts(map, o);
@@ -455,7 +455,7 @@ TEST(PointContacts, SuppressionKeepsADiverseTop) {
 }
 
 TEST(PointContacts, FrictionAndMassShapeTheForceWindow) {
-  tw_rank_options o = rank_defaults();
+  tw::grasp::RankOptions o = rank_defaults();
   const Eigen::Vector3d axis(1, 0, 0), n1(-1, 0, 0), n2(1, 0, 0);
   auto w = tw::grasp::force_window(axis, n1, n2, 0.001, o);
   EXPECT_NEAR(w.min, 0.2 * 9.80665, 1e-12);  // m g / (2 * 0.5)

@@ -202,8 +202,8 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
                                    int32_t* partner, double* hit_point, double* distance,
                                    int32_t* rule);
 
-/*---- Mesh: solid walls and mid-surfaces (issue 15) -------------------------------------------*/
-
+/*---- Mesh: solid walls and mid-surfaces ------------------------------------------------------*/
+/* Wall analysis of solid-walled scans and the mid-surface their shell model is built on. */
 /* Class of a vertex in the wall analysis (DESIGN.md §5 "Solid walls"). */
 typedef enum tw_wall_class {
   TW_WALL_SINGLE = 0, /* a single surface: the mesh is the shell itself (a bottle scan) */
@@ -306,7 +306,7 @@ typedef struct tw_model_info {
   double wall_share;        /* area share of the mesh in solid walls (outer + inner + lip) */
   double self_pinch_share;  /* as-is model: share of the paired area whose partner lies within a
                                wall (a pinch of the wall against itself); 0 on a mid-surface */
-  double factor_flops;    /* flops of the numeric factorization (issue 9) */
+  double factor_flops;    /* flops of the numeric factorization */
   double inversion_flops; /* flops of the selected inversion a stiffness map runs */
   int32_t paired_vertices;  /* load pairs (vertex, partner), both free, in the factor's pattern */
   int32_t reused_analysis;  /* 1: the symbolic analysis and ordering came from an earlier model */
@@ -407,10 +407,8 @@ TW_API tw_status tw_stiffness_map_compliance(tw_stiffness_map map, const double*
 /* Provenance as a JSON object (mesh hash, material, thickness, fixture, options, version). */
 TW_API tw_status tw_stiffness_map_provenance(tw_stiffness_map map, const char** json);
 
-/*---- Scores ----------------------------------------------------------------------------------*/
-/* The paper's per-vertex score maps S_d, S_n, S_c, S_h and their product S_G. */
-/*---- Nonlinear pinch curve (issue 14) --------------------------------------------------------*/
-
+/*---- Nonlinear pinch curve -------------------------------------------------------------------*/
+/* Geometrically nonlinear force-deflection curve of one paired pinch, for the top few grasps. */
 typedef struct tw_pinch_curve_s* tw_pinch_curve;
 
 /* The first critical point on a pinch curve, from the inertia of the tangent. */
@@ -462,8 +460,8 @@ TW_API tw_status tw_pinch_curve_negative_pivots(tw_pinch_curve curve, const int3
 /* Cut-backs and why the path stopped, one line each (empty when nothing happened). */
 TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out);
 
-/*---- Scores (issue 4) ------------------------------------------------------------------------*/
-
+/*---- Scores ----------------------------------------------------------------------------------*/
+/* The paper's per-vertex score maps S_d, S_n, S_c, S_h and their product S_G. */
 /* Which points form the neighbourhood N_d(x) of the contact and curvature scores. */
 typedef enum tw_neighbourhood {
   TW_NEIGHBOURHOOD_PATCH = 0, /* vertices within d reachable from x through mesh edges inside the
@@ -517,8 +515,8 @@ typedef struct tw_rank_options {
  * its origin at the contact midpoint, x = closing axis finger 1 -> finger 2, z = approach. */
 typedef struct tw_grasp {
   size_t struct_size;
-  double pose[16];       /* row-major 4x4: the grasp frame (point contacts) or the gripper's
-                            root link (gripper planner) in the object frame */
+  double pose[16];       /* row-major 4x4 pose of the gripper's root link in the object frame
+                            (ideal point tips have no root link: their grasp frame); see grasp_frame */
   double width;          /* opening |contact 2 - contact 1| (m) */
   double contact[6];     /* contact points (m) */
   double normal[6];      /* outward unit surface normals at the contacts */
@@ -540,6 +538,8 @@ typedef struct tw_grasp {
   int32_t buckles_below_grip_force; /* 1 when the curve's first limit point lies below F_G */
   double limit_force;    /* force of the curve's first limit or bifurcation point (N; inf: none) */
   double force_max_linear; /* the linear window's upper end */
+  double grasp_frame[16];  /* row-major 4x4 grasp frame (above) in the object frame, for every
+                              planner (ABI 0.2) */
 } tw_grasp;
 
 /* Fill rank options with the defaults above. */
@@ -561,8 +561,8 @@ TW_API tw_status tw_grasp_set_joints(tw_grasp_set set, int32_t i, int32_t* count
 /* Provenance of the set as a JSON object (map provenance, options, candidate counts, version). */
 TW_API tw_status tw_grasp_set_provenance(tw_grasp_set set, const char** json);
 
-/*---- Gripper ---------------------------------------------------------------------------------*/
-/* Grippers from URDF: kinematics, the derived parallel jaw, collision and distance queries. */
+/*---- Grasps: higher-order force window -------------------------------------------------------*/
+/* The nonlinear pinch curve applied to the first grasps of a ranked set. */
 /* Options of the higher-order (nonlinear) force window. */
 typedef struct tw_nonlinear_window_options {
   size_t struct_size;
@@ -585,8 +585,8 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
 /* Borrowed pinch curve of grasp i (NULL when it has none), valid while the set lives. */
 TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve* out);
 
-/*---- Gripper (issue 5) -----------------------------------------------------------------------*/
-
+/*---- Gripper ---------------------------------------------------------------------------------*/
+/* Grippers from URDF: kinematics, the derived parallel jaw, collision and distance queries. */
 typedef struct tw_gripper_s* tw_gripper;
 
 typedef struct tw_gripper_options {
@@ -749,8 +749,8 @@ TW_API void tw_plan_options_default(tw_plan_options* options);
 TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan_options* options,
                          tw_progress_fn progress, void* user, tw_grasp_set* out);
 
-/*---- Hands (issue 12) ------------------------------------------------------------------------*/
-
+/*---- Hands -----------------------------------------------------------------------------------*/
+/* Multi-finger hands from URDF: closing, distances, the hand planner and Ferrari-Canny epsilon. */
 typedef struct tw_hand_s* tw_hand;
 typedef struct tw_hand_grasp_set_s* tw_hand_grasp_set;
 
@@ -827,8 +827,8 @@ TW_API tw_status tw_ferrari_canny(int32_t k, const double* points, const double*
  * barycentric weights), forces (k x 3, N) -> displacements u = G f (k x 3, m). */
 TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const int32_t* vertices,
                                               const double* weights, const double* forces, double* displacements);
-/*---- BLAS kernel (issue 9) -------------------------------------------------------------------*/
-
+/*---- BLAS kernel and reference timing --------------------------------------------------------*/
+/* Which BLAS the library runs on, and the factorization other timings are stated against. */
 /* The BLAS the library runs on. OpenBLAS picks its kernel when it loads and reads the environment
  * variable OPENBLAS_CORETYPE only then; on a CPU it does not recognise (e.g. some cloud VMs) it
  * falls back to a generic kernel (Prescott) that runs the factorization 3-10x slower. When

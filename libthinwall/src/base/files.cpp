@@ -28,12 +28,12 @@ const char* kind_of(mode_t mode) {
 }
 
 [[noreturn]] void io_error(const std::string& path, const std::string& what, int error) {
-  throw Error(TW_ERR_IO, path + ": " + what + " (" + std::strerror(error) + ")");
+  throw Error(Status::io, path + ": " + what + " (" + std::strerror(error) + ")");
 }
 
 void refuse_type(const std::string& path, mode_t mode) {
   if (!S_ISREG(mode))
-    throw Error(TW_ERR_IO, path + ": is " + std::string(kind_of(mode)) + ", not a regular file");
+    throw Error(Status::io, path + ": is " + std::string(kind_of(mode)) + ", not a regular file");
 }
 
 // Closes a descriptor when it goes out of scope.
@@ -76,7 +76,7 @@ std::string read_regular_file(const std::string& path, uint64_t max_bytes) {
   if (::fstat(file.fd, &st) != 0) io_error(path, "cannot read the file's status", errno);
   refuse_type(path, st.st_mode);
   if (static_cast<uint64_t>(st.st_size) > max_bytes)
-    throw Error(TW_ERR_IO, path + ": the file has " + std::to_string(st.st_size) + " bytes, more than the " +
+    throw Error(Status::io, path + ": the file has " + std::to_string(st.st_size) + " bytes, more than the " +
                                std::to_string(max_bytes) + " this reader accepts");
   ::fcntl(file.fd, F_SETFL, ::fcntl(file.fd, F_GETFL) & ~O_NONBLOCK);
   std::string data(static_cast<size_t>(st.st_size), '\0');
@@ -99,7 +99,7 @@ void require_output_target(const std::string& path) {
     io_error(path, "cannot examine the output path", errno);
   }
   if (!S_ISREG(st.st_mode))
-    throw Error(TW_ERR_IO, path + ": refusing to write over " + std::string(kind_of(st.st_mode)) +
+    throw Error(Status::io, path + ": refusing to write over " + std::string(kind_of(st.st_mode)) +
                                " (output goes only onto a regular file or a new path)");
 }
 

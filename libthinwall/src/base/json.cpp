@@ -19,7 +19,7 @@ void check_depth(const std::string& text, const std::string& source, int max_dep
       in_string = true;
     } else if (c == '[' || c == '{') {
       if (++depth > max_depth)
-        throw Error(TW_ERR_PARSE, source + ": JSON error at offset " + std::to_string(i) + ": nesting deeper than " +
+        throw Error(Status::parse, source + ": JSON error at offset " + std::to_string(i) + ": nesting deeper than " +
                                       std::to_string(max_depth) + " levels");
     } else if (c == ']' || c == '}') {
       --depth;
@@ -34,7 +34,7 @@ Json parse(const std::string& text, const std::string& source, int max_depth) {
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw Error(TW_ERR_PARSE, source + ": JSON error at offset " + std::to_string(e.byte) + ": " + e.what());
+    throw Error(Status::parse, source + ": JSON error at offset " + std::to_string(e.byte) + ": " + e.what());
   }
 }
 

@@ -25,7 +25,7 @@ const gripper::Gripper& get(tw_gripper g, const char* function) {
 void check_width(const gripper::Gripper& g, double width, const char* function) {
   require_finite(width, function, "width");
   if (width < g.width_min - 1e-9 || width > g.width_max + 1e-9)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": width " + std::to_string(width) +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": width " + std::to_string(width) +
                                              " m is outside the gripper's range [" + std::to_string(g.width_min) +
                                              ", " + std::to_string(g.width_max) + "] m");
 }
@@ -89,7 +89,7 @@ TW_API tw_status tw_gripper_joint(tw_gripper gripper, int32_t i, tw_joint_info* 
     const auto& g = get(gripper, "tw_gripper_joint");
     const auto& joints = g.model->joints;
     if (i < 0 || i >= static_cast<int32_t>(joints.size()))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_gripper_joint: joint " + std::to_string(i) + " outside 0.." +
+      throw Error(tw::Status::invalid_argument, "tw_gripper_joint: joint " + std::to_string(i) + " outside 0.." +
                                                std::to_string(joints.size() - 1));
     const auto& j = joints[i];
     tw_joint_info out{};
@@ -121,7 +121,7 @@ TW_API tw_status tw_gripper_link(tw_gripper gripper, int32_t i, const char** nam
   return guard([&] {
     const auto& g = get(gripper, "tw_gripper_link");
     if (i < 0 || i >= static_cast<int32_t>(g.model->links.size()))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_gripper_link: link " + std::to_string(i) + " outside 0.." +
+      throw Error(tw::Status::invalid_argument, "tw_gripper_link: link " + std::to_string(i) + " outside 0.." +
                                                std::to_string(g.model->links.size() - 1));
     if (name) *name = g.model->links[i].name.c_str();
     if (ignored) *ignored = g.model->links[i].ignored ? 1 : 0;
@@ -132,7 +132,7 @@ TW_API tw_status tw_gripper_pad(tw_gripper gripper, int32_t finger, tw_pad_info*
   return guard([&] {
     const auto& g = get(gripper, "tw_gripper_pad");
     if (finger != 0 && finger != 1)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_gripper_pad: finger " + std::to_string(finger) + " is not 0 or 1");
+      throw Error(tw::Status::invalid_argument, "tw_gripper_pad: finger " + std::to_string(finger) + " is not 0 or 1");
     const auto& pad = g.pads[finger];
     tw_pad_info out{};
     out.struct_size = sizeof out;
@@ -218,7 +218,7 @@ TW_API tw_status tw_gripper_distance(tw_gripper gripper, tw_mesh mesh, const dou
     require(distance, "tw_gripper_distance", "distance");
     check_width(g, width, "tw_gripper_distance");
     if (link < -1 || link >= static_cast<int32_t>(g.model->links.size()))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_gripper_distance: link " + std::to_string(link) + " out of range");
+      throw Error(tw::Status::invalid_argument, "tw_gripper_distance: link " + std::to_string(link) + " out of range");
     const auto root = read_pose(pose, "tw_gripper_distance");
     std::vector<bool> only;
     if (link >= 0) {

@@ -39,11 +39,11 @@ inline gripper::LoadOptions load_options(const tw_gripper_options& o) {
 inline gripper::Pose read_pose(const double* in, const char* function) {
   require(in, function, "pose");
   Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(in);
-  if (!m.allFinite()) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": pose has a NaN or infinite entry");
+  if (!m.allFinite()) throw Error(tw::Status::invalid_argument, std::string(function) + ": pose has a NaN or infinite entry");
   const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
   if ((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-6 || r.determinant() < 0 ||
       (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-12)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": pose is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)");
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": pose is not a rigid transform (rotation not orthonormal or last row not 0 0 0 1)");
   gripper::Pose p = gripper::Pose::Identity();
   p.linear() = r;
   p.translation() = m.topRightCorner<3, 1>();
@@ -57,7 +57,7 @@ inline void write_link_surface(const gripper::Model& model, int32_t i, const cha
   require(vertex_count, function, "vertex_count");
   require(face_count, function, "face_count");
   if (i < 0 || i >= static_cast<int32_t>(model.links.size()))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": link " + std::to_string(i) + " out of range");
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": link " + std::to_string(i) + " out of range");
   int32_t nv = 0, nf = 0;
   for (const auto& e : model.links[i].geometry) {
     if (vertices && faces) {

@@ -5,11 +5,21 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <type_traits>
 
 #include "base/error.hpp"
 #include "thinwall/thinwall.h"
 
 namespace tw::capi {
+
+// The rooms' status codes are the C ABI's.
+static_assert(int(Status::ok) == TW_OK && int(Status::invalid_argument) == TW_ERR_INVALID_ARGUMENT &&
+              int(Status::io) == TW_ERR_IO && int(Status::parse) == TW_ERR_PARSE && int(Status::mesh) == TW_ERR_MESH &&
+              int(Status::singular) == TW_ERR_SINGULAR && int(Status::plugin) == TW_ERR_PLUGIN &&
+              int(Status::cancelled) == TW_ERR_CANCELLED && int(Status::out_of_memory) == TW_ERR_OUT_OF_MEMORY &&
+              int(Status::internal) == TW_ERR_INTERNAL && int(Status::mismatch) == TW_ERR_MISMATCH,
+              "base/error.hpp Status must equal tw_status");
+static_assert(std::is_same_v<ProgressFn, tw_progress_fn>, "base/error.hpp ProgressFn must be tw_progress_fn");
 
 // Stores the message returned by tw_last_error() on this thread.
 void set_last_error(const std::string& message);
@@ -23,7 +33,7 @@ tw_status guard(Body&& body) noexcept {
     return TW_OK;
   } catch (const Error& e) {
     set_last_error(e.what());
-    return e.status();
+    return static_cast<tw_status>(e.status());
   } catch (const std::bad_alloc&) {
     set_last_error("out of memory");
     return TW_ERR_OUT_OF_MEMORY;
@@ -39,13 +49,13 @@ tw_status guard(Body&& body) noexcept {
 // Throws TW_ERR_INVALID_ARGUMENT naming the argument when a required pointer is null.
 inline void require(const void* pointer, const char* function, const char* argument) {
   if (!pointer)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + argument + " is NULL");
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": " + argument + " is NULL");
 }
 
 // Throws TW_ERR_INVALID_ARGUMENT unless value is finite (and positive when asked).
 inline void require_finite(double value, const char* function, const char* argument, bool positive = false) {
   if (!std::isfinite(value) || (positive && !(value > 0)))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + argument + " = " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": " + argument + " = " +
                                              std::to_string(value) +
                                              (positive ? " must be a positive finite number" : " must be finite"));
 }
@@ -58,7 +68,7 @@ Options read_options(const Options* given, void (*defaults)(Options*), const cha
   defaults(&options);
   if (!given) return options;
   if (given->struct_size < sizeof(size_t) || given->struct_size > sizeof(Options))
-    throw Error(TW_ERR_INVALID_ARGUMENT,
+    throw Error(tw::Status::invalid_argument,
                 std::string(function) + ": options struct_size " + std::to_string(given->struct_size) +
                     " is not valid (this library's struct has " + std::to_string(sizeof(Options)) +
                     " bytes; call the _options_default function first)");
@@ -94,7 +104,7 @@ template <class Out>
 void write_struct(const Out& value, Out* caller, const char* function) {
   require(caller, function, "output struct");
   if (caller->struct_size < sizeof(size_t) || caller->struct_size > sizeof(Out))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": struct_size " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": struct_size " +
                                              std::to_string(caller->struct_size) + " is not valid (expected " +
                                              std::to_string(sizeof(Out)) + ")");
   size_t size = caller->struct_size;

@@ -3,6 +3,7 @@
 #include "base/json.hpp"
 #include "capi/gripper_handles.hpp"
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/ferrari_canny.hpp"
@@ -95,7 +96,7 @@ Json grasp_json(const gripper::Hand& h, const grasp::HandGrasp& g) {
 
 grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   grasp::HandPlanOptions out;
-  out.scores = o.scores;
+  out.scores = tw::capi::translate(o.scores);
   out.approaches = o.approaches;
   out.rolls = o.rolls;
   out.spreads = o.spreads;
@@ -205,7 +206,7 @@ TW_API tw_status tw_hand_close(tw_hand hand, tw_mesh mesh, const double pose[16]
     o.tolerance = tolerance;
     const auto closure = grasp::close_hand(h, *hand->collision, *object, root, spread, o);
     if (!closure.free_at_start)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_hand_close: the open hand at pose already touches or lies inside the mesh");
+      throw Error(tw::Status::invalid_argument, "tw_hand_close: the open hand at pose already touches or lies inside the mesh");
     std::vector<bool> mask(h.model->links.size());
     for (size_t f = 0; f < h.fingers.size(); ++f) {
       drives[f] = closure.drives[f];
@@ -226,7 +227,7 @@ TW_API tw_status tw_hand_distance(tw_hand hand, tw_mesh mesh, const double pose[
     require(distance, "tw_hand_distance", "distance");
     const int32_t links = static_cast<int32_t>(h.model->links.size());
     if (link < -1 || link >= links)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_hand_distance: link " + std::to_string(link) + " out of range");
+      throw Error(tw::Status::invalid_argument, "tw_hand_distance: link " + std::to_string(link) + " out of range");
     const auto root = read_pose(pose, "tw_hand_distance");
     std::vector<double> v(values, values + h.model->joints.size());
     for (double x : v) require_finite(x, "tw_hand_distance", "values[]");
@@ -304,22 +305,22 @@ TW_API tw_status tw_ferrari_canny(int32_t k, const double* points, const double*
                                   int32_t cone_edges, const double centre[3], double torque_scale, double* epsilon) {
   return guard([&] {
     const char* f = "tw_ferrari_canny";
-    if (k < 1) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": k = " + std::to_string(k) + " must be >= 1");
+    if (k < 1) throw Error(tw::Status::invalid_argument, std::string(f) + ": k = " + std::to_string(k) + " must be >= 1");
     require(points, f, "points");
     require(normals, f, "normals");
     require(centre, f, "centre");
     require(epsilon, f, "epsilon");
     require_finite(friction, f, "friction");
-    if (friction < 0) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": friction must be >= 0");
+    if (friction < 0) throw Error(tw::Status::invalid_argument, std::string(f) + ": friction must be >= 0");
     require_finite(torque_scale, f, "torque_scale", true);
     if (cone_edges < 3 || cone_edges > 64)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": cone_edges = " + std::to_string(cone_edges) + " must be in 3..64");
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": cone_edges = " + std::to_string(cone_edges) + " must be in 3..64");
     std::vector<Eigen::Vector3d> p, n;
     for (int32_t i = 0; i < k; ++i) {
       p.emplace_back(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
       n.emplace_back(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
       if (!p.back().allFinite() || !n.back().allFinite() || !(n.back().norm() > 0))
-        throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": contact " + std::to_string(i) + " has a non-finite point or a zero normal");
+        throw Error(tw::Status::invalid_argument, std::string(f) + ": contact " + std::to_string(i) + " has a non-finite point or a zero normal");
     }
     grasp::WrenchSpace space;
     space.friction = friction;
@@ -340,7 +341,7 @@ TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const i
     require(weights, f, "weights");
     require(forces, f, "forces");
     require(displacements, f, "displacements");
-    if (k < 1) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": k = " + std::to_string(k) + " must be >= 1");
+    if (k < 1) throw Error(tw::Status::invalid_argument, std::string(f) + ": k = " + std::to_string(k) + " must be >= 1");
     const auto& m = *model->model;
     std::vector<grasp::SurfacePoint> points(k);
     Eigen::VectorXd load(3 * k);
@@ -350,9 +351,9 @@ TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const i
         points[i].weights[a] = weights[3 * i + a];
         load[3 * i + a] = forces[3 * i + a];
         if (vertices[3 * i + a] < 0 || vertices[3 * i + a] >= m.mesh->vertex_count())
-          throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": vertex id " + std::to_string(vertices[3 * i + a]) + " out of range");
+          throw Error(tw::Status::invalid_argument, std::string(f) + ": vertex id " + std::to_string(vertices[3 * i + a]) + " out of range");
         if (!std::isfinite(weights[3 * i + a]) || weights[3 * i + a] < 0 || !std::isfinite(forces[3 * i + a]))
-          throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": contact " + std::to_string(i) + " has a negative or non-finite weight or force");
+          throw Error(tw::Status::invalid_argument, std::string(f) + ": contact " + std::to_string(i) + " has a negative or non-finite weight or force");
       }
     }
     const Eigen::VectorXd u = grasp::contact_compliance(m, points) * load;

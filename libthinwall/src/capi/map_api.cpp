@@ -6,6 +6,7 @@
 #include <string>
 
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "capi/handles.hpp"
 #include "io/twmap.hpp"
 
@@ -45,10 +46,10 @@ tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* 
   for (int32_t v = 0; v < nv; ++v) {
     const double s = stiffness[v];
     if (!(s > 0) || std::isnan(s))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": stiffness[" + std::to_string(v) + "] = " +
+      throw Error(tw::Status::invalid_argument, std::string(fn) + ": stiffness[" + std::to_string(v) + "] = " +
                                                std::to_string(s) + " must be positive (N/m; +inf for a clamped vertex)");
     if (partner && (partner[v] < -1 || partner[v] >= nv || partner[v] == v))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": partner[" + std::to_string(v) + "] = " +
+      throw Error(tw::Status::invalid_argument, std::string(fn) + ": partner[" + std::to_string(v) + "] = " +
                                                std::to_string(partner[v]) + " must be -1 or another vertex of the " +
                                                std::to_string(nv) + "-vertex mesh");
   }
@@ -78,7 +79,7 @@ TW_API tw_status tw_stiffness_map_compute(tw_model model, const tw_stiffness_opt
     require(model, fn, "model");
     const tw_stiffness_options o = tw::capi::read_options(options, tw_stiffness_options_default, fn);
     require_finite(o.force, fn, "options.force", true);
-    publish(tw::fem::compute_stiffness_map(*model->model, o, progress, user), out);
+    publish(tw::fem::compute_stiffness_map(*model->model, tw::capi::translate(o), progress, user), out);
   });
 }
 

@@ -4,6 +4,7 @@
 
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/translate.hpp"
 #include "mesh/build.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"
@@ -24,27 +25,28 @@ void check_mesh_options(const tw_mesh_options& o, const char* function) {
   require_finite(o.target_edge, function, "options.target_edge");
   require_finite(o.feature_angle_deg, function, "options.feature_angle_deg", true);
   if (o.weld_tolerance < 0 || o.target_edge < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": options.weld_tolerance and options.target_edge "
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": options.weld_tolerance and options.target_edge "
                                                                  "must be >= 0 (0 chooses from the mesh size)");
   if (o.check_units) {
     require_finite(o.min_extent, function, "options.min_extent");
     require_finite(o.max_extent, function, "options.max_extent", true);
     if (o.min_extent < 0 || o.min_extent >= o.max_extent)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": options.min_extent " + std::to_string(o.min_extent) +
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": options.min_extent " + std::to_string(o.min_extent) +
                                                                    " must be >= 0 and below max_extent " +
                                                                    std::to_string(o.max_extent));
   }
   // Checked whether or not options.remesh is set: tw_mesh_remesh turns remeshing on itself.
   if (o.remesh_iterations < 1 || o.remesh_iterations > tw::kMaxRemeshIterations)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": options.remesh_iterations " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": options.remesh_iterations " +
                                                                  std::to_string(o.remesh_iterations) + " must be in 1.." +
                                                                  std::to_string(tw::kMaxRemeshIterations));
 }
 
-tw_mesh_options mesh_options(const tw_mesh_options* given, const char* function) {
-  tw_mesh_options o = tw::capi::read_options(given, tw_mesh_options_default, function);
+// The caller's options over the defaults, checked and translated for the mesh room.
+tw::MeshOptions mesh_options(const tw_mesh_options* given, const char* function) {
+  const tw_mesh_options o = tw::capi::read_options(given, tw_mesh_options_default, function);
   check_mesh_options(o, function);
-  return o;
+  return tw::capi::translate(o);
 }
 
 // The mesh behind a handle, refusing a null handle.
@@ -79,7 +81,7 @@ TW_API tw_status tw_mesh_load(const char* path, const tw_mesh_options* options, 
     require(out, "tw_mesh_load", "out");
     *out = nullptr;
     require(path, "tw_mesh_load", "path");
-    const tw_mesh_options o = mesh_options(options, "tw_mesh_load");
+    const tw::MeshOptions o = mesh_options(options, "tw_mesh_load");
     tw::Vertices vertices;
     tw::Faces faces;
     tw::read_mesh_file(path, o.scale, vertices, faces);
@@ -96,12 +98,12 @@ TW_API tw_status tw_mesh_create(const double* vertices, int32_t nv, const int32_
     require(vertices, f, "vertices");
     require(faces, f, "faces");
     if (nv < 3 || nf < 1)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": " + std::to_string(nv) + " vertices and " +
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": " + std::to_string(nv) + " vertices and " +
                                                std::to_string(nf) + " faces (need at least 3 and 1)");
-    const tw_mesh_options o = mesh_options(options, f);
+    const tw::MeshOptions o = mesh_options(options, f);
     tw::Vertices v = Eigen::Map<const tw::Vertices>(vertices, nv, 3) * o.scale;
     tw::Faces t = Eigen::Map<const tw::Faces>(faces, nf, 3);
-    tw::check_arrays(v, t, "<arrays>", TW_ERR_INVALID_ARGUMENT);
+    tw::check_arrays(v, t, "<arrays>", tw::Status::invalid_argument);
     publish(tw::build_mesh(std::move(v), std::move(t), o, "<arrays>"), out);
   });
 }
@@ -114,8 +116,8 @@ TW_API tw_status tw_mesh_remesh(tw_mesh mesh, double target_edge, const tw_mesh_
     const tw::Mesh& m = mesh_of(mesh, f);
     require_finite(target_edge, f, "target_edge");
     if (target_edge < 0)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": target_edge must be >= 0 (0 = diagonal / 60)");
-    tw_mesh_options o = mesh_options(options, f);
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": target_edge must be >= 0 (0 = diagonal / 60)");
+    tw::MeshOptions o = mesh_options(options, f);
     o.remesh = 1;
     o.target_edge = target_edge;
     publish(tw::build_mesh(m.vertices, m.faces, o, m.source), out);
@@ -159,7 +161,7 @@ TW_API tw_status tw_mesh_areas(tw_mesh mesh, const double** out) {
 }
 
 TW_API tw_status tw_mesh_get_report(tw_mesh mesh, tw_mesh_report* report) {
-  return guard([&] { tw::capi::write_struct(mesh_of(mesh, "tw_mesh_get_report").report, report, "tw_mesh_get_report"); });
+  return guard([&] { tw::capi::write_struct(tw::capi::to_c(mesh_of(mesh, "tw_mesh_get_report").report), report, "tw_mesh_get_report"); });
 }
 
 TW_API tw_status tw_mesh_hash(tw_mesh mesh, char out[17]) {
@@ -209,20 +211,20 @@ TW_API tw_status tw_mesh_antipodes(tw_mesh mesh, const tw_antipode_options* opti
     const tw::Mesh& m = mesh_of(mesh, f);
     const tw_antipode_options o = tw::capi::read_options(options, tw_antipode_options_default, f);
     if (o.pinch != TW_PINCH_NORMAL && o.pinch != TW_PINCH_HORIZONTAL && o.pinch != TW_PINCH_AUTO)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.pinch " + std::to_string(o.pinch) +
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": options.pinch " + std::to_string(o.pinch) +
                                                " is not a tw_pinch (0 normal, 1 horizontal, 2 auto)");
     for (double u : o.up) require_finite(u, f, "options.up");
     if (!(std::hypot(o.up[0], o.up[1], o.up[2]) > 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.up is the zero vector");
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": options.up is the zero vector");
     require_finite(o.min_distance, f, "options.min_distance");
-    if (o.min_distance < 0) throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.min_distance must be >= 0");
+    if (o.min_distance < 0) throw Error(tw::Status::invalid_argument, std::string(f) + ": options.min_distance must be >= 0");
     require_finite(o.max_angle_deg, f, "options.max_angle_deg", true);
     if (o.max_angle_deg > 180)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.max_angle_deg must be in (0, 180]");
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": options.max_angle_deg must be in (0, 180]");
     if (!(o.max_pinch_width > 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": options.max_pinch_width must be > 0 metres (INFINITY for "
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": options.max_pinch_width must be > 0 metres (INFINITY for "
                                                             "no limit)");
-    tw::compute_antipodes(m, o, partner, hit_point, distance, rule);
+    tw::compute_antipodes(m, tw::capi::translate(o), partner, hit_point, distance, rule);
   });
 }
 

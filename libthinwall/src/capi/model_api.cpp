@@ -4,6 +4,7 @@
 
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
+#include "capi/translate.hpp"
 #include "capi/wall_options.hpp"
 #include "fem/model.hpp"
 #include "fem/reference_unit.hpp"
@@ -28,7 +29,7 @@ std::vector<int32_t> read_ids(const tw::fem::Model& model, int32_t k, const int3
   std::vector<int32_t> out(ids, ids + k);
   for (int32_t c = 0; c < k; ++c)
     if (out[c] < 0 || out[c] >= nv)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": ids[" + std::to_string(c) + "] = " +
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": ids[" + std::to_string(c) + "] = " +
                                                std::to_string(out[c]) + " is not a vertex (the mesh has " +
                                                std::to_string(nv) + ")");
   return out;
@@ -40,14 +41,14 @@ std::vector<double> read_vectors(int32_t k, const double* values, const char* fu
   std::vector<double> out(values, values + 3 * static_cast<size_t>(k));
   for (size_t i = 0; i < out.size(); ++i)
     if (!std::isfinite(out[i]))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + argument + "[" + std::to_string(i / 3) +
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": " + argument + "[" + std::to_string(i / 3) +
                                                "] has a non-finite component");
   return out;
 }
 
 void require_count(int32_t k, int32_t minimum, const char* function) {
   if (k < minimum)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": k = " + std::to_string(k) + " must be >= " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": k = " + std::to_string(k) + " must be >= " +
                                              std::to_string(minimum));
 }
 
@@ -92,13 +93,13 @@ TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, 
     require(mesh, "tw_model_create", "mesh");
     const tw_model_options o = tw::capi::read_options(options, tw_model_options_default, "tw_model_create");
     if (o.antipodes.struct_size != sizeof(tw_antipode_options))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_model_create: options.antipodes.struct_size is not valid "
+      throw Error(tw::Status::invalid_argument, "tw_model_create: options.antipodes.struct_size is not valid "
                                            "(fill the options with tw_model_options_default)");
     tw::fem::SurfaceSettings surface;
     surface.surface = o.surface;
     surface.measured_thickness = o.measured_thickness != 0;
     tw::capi::translate_walls(o.walls, "tw_model_create", "options.walls", surface.walls, surface.midsurface);
-    tw::fem::ModelPtr model = tw::fem::build_surface_model(mesh->mesh, o, surface, progress, user);
+    tw::fem::ModelPtr model = tw::fem::build_surface_model(mesh->mesh, tw::capi::translate(o), surface, progress, user);
     *out = new tw_model_s{model, tw_mesh_s{model->mesh}};
   });
 }
@@ -106,7 +107,7 @@ TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, 
 TW_API void tw_model_release(tw_model model) { delete model; }
 
 TW_API tw_status tw_model_get_info(tw_model model, tw_model_info* info) {
-  return guard([&] { tw::capi::write_struct(model_of(model, "tw_model_get_info").info, info, "tw_model_get_info"); });
+  return guard([&] { tw::capi::write_struct(tw::capi::to_c(model_of(model, "tw_model_get_info").info), info, "tw_model_get_info"); });
 }
 
 TW_API tw_status tw_model_mesh(tw_model model, tw_mesh* out) {
@@ -143,7 +144,7 @@ TW_API tw_status tw_model_coupling(tw_model model, int32_t k, const int32_t* ids
     for (int32_t c = 0; c < k; ++c) {
       const double length = std::hypot(d[3 * c], d[3 * c + 1], d[3 * c + 2]);  // no overflow at 1e200
       if (!(length > 0))
-        throw Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": directions[" + std::to_string(c) + "] is zero");
+        throw Error(tw::Status::invalid_argument, std::string(fn) + ": directions[" + std::to_string(c) + "] is zero");
       for (int a = 0; a < 3; ++a) d[3 * c + a] /= length;
     }
     tw::fem::coupling(m, id, d, normal, block);

@@ -13,7 +13,7 @@ namespace {
 
 [[noreturn]] void bad_option(const char* function, const std::string& field, double value,
                              const char* requirement) {
-  throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option " + field + " = " +
+  throw Error(tw::Status::invalid_argument, std::string(function) + ": score option " + field + " = " +
                                            std::to_string(value) + " " + requirement);
 }
 
@@ -41,7 +41,7 @@ void check_score_options(const tw_score_options& o, const char* function) {
   positive(o.curvature_unit, "curvature_unit");
   const Eigen::Vector3d up(o.up[0], o.up[1], o.up[2]);
   if (!up.allFinite() || !(up.stableNorm() > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": score option up = (" +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": score option up = (" +
                                              std::to_string(o.up[0]) + ", " + std::to_string(o.up[1]) + ", " +
                                              std::to_string(o.up[2]) + ") must be a finite non-zero vector");
   if (o.neighbourhood != TW_NEIGHBOURHOOD_PATCH && o.neighbourhood != TW_NEIGHBOURHOOD_BALL)
@@ -53,7 +53,7 @@ void check_rank_options(const tw_rank_options& o, const char* function) {
   check_score_options(o.scores, function);
   auto check = [&](double v, const char* name, bool strictly_positive) {
     if (!std::isfinite(v) || v < 0 || (strictly_positive && v == 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": rank option " + name + " = " +
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": rank option " + name + " = " +
                                                std::to_string(v) + " must be a finite number " +
                                                (strictly_positive ? "> 0" : ">= 0"));
   };
@@ -70,28 +70,28 @@ void check_plan_options(const tw_plan_options& o, const char* function) {
   check_rank_options(rank, function);
   auto check = [&](double value, const char* name, bool positive) {
     if (!std::isfinite(value) || value < 0 || (positive && value == 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option " + name + " = " +
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option " + name + " = " +
                                                std::to_string(value) + " must be a finite number " + (positive ? "> 0" : ">= 0"));
   };
   if (o.approaches < 1 || o.approaches > 360)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approaches = " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option approaches = " +
                                              std::to_string(o.approaches) + " must be in 1..360");
   check(o.pregrasp_margin, "pregrasp_margin", false);
   check(o.approach_distance, "approach_distance", false);
   check(o.approach_step, "approach_step", false);
   // The sweep along each approach is approach_distance / approach_step collision checks.
   if (o.approach_distance > kMaxApproachDistance)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_distance = " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option approach_distance = " +
                                              std::to_string(o.approach_distance) + " m exceeds the limit of " +
                                              std::to_string(kMaxApproachDistance) + " m");
   if (o.approach_step > 0 && o.approach_distance / o.approach_step > kMaxApproachSteps)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option approach_step = " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option approach_step = " +
                                              std::to_string(o.approach_step) + " m gives more than " +
                                              std::to_string(kMaxApproachSteps) + " steps over approach_distance " +
                                              std::to_string(o.approach_distance) + " m");
   check(o.contact_clearance, "contact_clearance", false);
   if (o.max_pairs < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": plan option max_pairs must be >= 0");
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option max_pairs must be >= 0");
 }
 
 }  // namespace tw::capi

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/nonlinear_window.hpp"
@@ -135,9 +136,9 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
     require(model, fn, "model");
     const tw_nonlinear_window_options o = tw::capi::read_options(options, tw_nonlinear_window_options_default, fn);
     if (o.order != 1 && o.order != 2)
-      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.order = " + std::to_string(o.order) +
+      throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": options.order = " + std::to_string(o.order) +
                                                    " must be 1 (force window) or 2 (also S_d)");
-    if (o.steps < 1) throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.steps must be >= 1");
+    if (o.steps < 1) throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": options.steps must be >= 1");
     tw::capi::check_score_options(o.scores, fn);
     tw::grasp::NonlinearWindowOptions w;
     w.top = o.top;
@@ -145,7 +146,7 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
     w.steps = o.steps;
     w.threads = o.threads;
     w.delta_max = o.scores.delta_max;
-    const tw_score_options scores = o.scores;
+    const tw::score::ScoreOptions scores = tw::capi::translate(o.scores);
     w.deformation_score = [scores](double d) { return tw::score::deformation_score(d, scores); };
     tw::report_progress(progress, user, 0.0, "nonlinear window: starting");
     tw::grasp::GraspSetPtr result = tw::grasp::nonlinear_force_window(
@@ -162,7 +163,7 @@ TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve*
     *out = nullptr;
     require(set, fn, "set");
     if (i < 0 || static_cast<size_t>(i) >= set->curves.size())
-      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": i = " + std::to_string(i) + " is not a grasp of the " +
+      throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": i = " + std::to_string(i) + " is not a grasp of the " +
                                                    std::to_string(set->curves.size()) + "-grasp set");
     *out = set->curves[static_cast<size_t>(i)].get();
   });

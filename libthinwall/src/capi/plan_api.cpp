@@ -3,6 +3,7 @@
 
 #include "capi/gripper_handles.hpp"
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/planner.hpp"
@@ -38,7 +39,7 @@ TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan
     const auto o = read_options(options, tw_plan_options_default, "tw_plan");
     check_plan_options(o, "tw_plan");
     auto set = std::make_shared<const grasp::GraspSet>(
-        grasp::plan(*map->map, *gripper->gripper, *gripper->collision, o, progress, user));
+        grasp::plan(*map->map, *gripper->gripper, *gripper->collision, translate(o), progress, user));
     *out = new tw_grasp_set_s(std::move(set));
   });
 }

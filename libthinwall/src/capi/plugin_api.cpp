@@ -87,7 +87,7 @@ TW_API tw_status tw_plugin_contact_patch(tw_plugin plugin, const char* config_js
     require(query, "tw_plugin_contact_patch", "query");
     require(result, "tw_plugin_contact_patch", "result");
     if (query->struct_size != sizeof(tw_contact_query) || result->struct_size != sizeof(tw_contact_result))
-      throw Error(TW_ERR_INVALID_ARGUMENT, "tw_plugin_contact_patch: query or result struct_size does not match this library");
+      throw Error(tw::Status::invalid_argument, "tw_plugin_contact_patch: query or result struct_size does not match this library");
     if (query->point_count > 0) {
       require(query->points, "tw_plugin_contact_patch", "query->points");
       require(query->normals, "tw_plugin_contact_patch", "query->normals");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/point_contacts.hpp"
@@ -21,7 +22,7 @@ const tw::grasp::Grasp& grasp_at(tw_grasp_set set, int32_t i, const char* functi
   require(set, function, "set");
   const auto& grasps = set->set->grasps;
   if (i < 0 || static_cast<size_t>(i) >= grasps.size())
-    throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": grasp index " + std::to_string(i) +
+    throw tw::Error(tw::Status::invalid_argument, std::string(function) + ": grasp index " + std::to_string(i) +
                                                  " is outside [0, " + std::to_string(grasps.size()) + ")");
   return grasps[static_cast<size_t>(i)];
 }
@@ -47,7 +48,7 @@ TW_API tw_status tw_score_maps(tw_stiffness_map map, const tw_score_options* opt
     require(map, "tw_score_maps", "map");
     const tw_score_options o = tw::capi::read_options(options, tw_score_options_default, "tw_score_maps");
     tw::capi::check_score_options(o, "tw_score_maps");
-    const tw::score::ScoreMaps maps = tw::score::score_maps(*map->map, o);
+    const tw::score::ScoreMaps maps = tw::score::score_maps(*map->map, tw::capi::translate(o));
     const std::pair<const std::vector<double>*, double*> outputs[] = {
         {&maps.S_d, S_d}, {&maps.S_n, S_n}, {&maps.S_c, S_c}, {&maps.S_h, S_h}, {&maps.S_G, S_G}};
     for (const auto& [values, out] : outputs)
@@ -73,7 +74,7 @@ TW_API tw_status tw_rank_point_contacts(tw_stiffness_map map, const tw_rank_opti
     if (options && options->struct_size >= offsetof(tw_rank_options, scores) + sizeof(tw_score_options))
       o.scores = tw::capi::read_options(&options->scores, tw_score_options_default, "tw_rank_point_contacts");
     tw::capi::check_rank_options(o, "tw_rank_point_contacts");
-    auto set = std::make_shared<const tw::grasp::GraspSet>(tw::grasp::rank_point_contacts(*map->map, o));
+    auto set = std::make_shared<const tw::grasp::GraspSet>(tw::grasp::rank_point_contacts(*map->map, tw::capi::translate(o)));
     *out = new tw_grasp_set_s(std::move(set));
   });
 }
@@ -86,7 +87,7 @@ TW_API tw_status tw_grasp_set_size(tw_grasp_set set, int32_t* count) {
 }
 
 TW_API tw_status tw_grasp_set_get(tw_grasp_set set, int32_t i, tw_grasp* out) {
-  return guard([&] { tw::capi::write_struct(grasp_at(set, i, "tw_grasp_set_get").data, out, "tw_grasp_set_get"); });
+  return guard([&] { tw::capi::write_struct(tw::capi::to_c(grasp_at(set, i, "tw_grasp_set_get").data), out, "tw_grasp_set_get"); });
 }
 
 TW_API tw_status tw_grasp_set_joints(tw_grasp_set set, int32_t i, int32_t* count, const char* const** names,

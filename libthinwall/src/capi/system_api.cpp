@@ -23,7 +23,7 @@ TW_API tw_status tw_blas_get_info(double dgemm_seconds, tw_blas_info* info) {
     const char* fn = "tw_blas_get_info";
     tw::capi::require(info, fn, "info");
     if (!(dgemm_seconds >= 0 && dgemm_seconds <= 60))
-      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": dgemm_seconds = " + std::to_string(dgemm_seconds) +
+      throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": dgemm_seconds = " + std::to_string(dgemm_seconds) +
                                                    " must lie in [0, 60]");
     const tw::base::BlasKernel kernel = tw::base::blas_kernel();
     tw_blas_info out{};

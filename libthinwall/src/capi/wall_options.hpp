@@ -14,16 +14,16 @@ inline void translate_walls(const tw_wall_options& o, const char* function, cons
                             MidSurfaceSettings& mid) {
   const std::string name = std::string(argument) + ".";
   if (o.struct_size != sizeof(tw_wall_options))
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + argument +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": " + argument +
                                              ".struct_size is not valid (fill it with tw_wall_options_default)");
   require_finite(o.max_wall, function, (name + "max_wall").c_str(), true);
   require_finite(o.max_angle_deg, function, (name + "max_angle_deg").c_str(), true);
   require_finite(o.min_wall_share, function, (name + "min_wall_share").c_str());
   require_finite(o.target_edge, function, (name + "target_edge").c_str());
   if (o.target_edge < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + name + "target_edge must be >= 0 (0 = mean edge)");
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": " + name + "target_edge must be >= 0 (0 = mean edge)");
   if (o.remesh_iterations < 1 || o.remesh_iterations > 100)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": " + name + "remesh_iterations " +
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": " + name + "remesh_iterations " +
                                              std::to_string(o.remesh_iterations) + " must be in 1..100");
   walls.max_wall = o.max_wall;
   walls.max_angle_deg = o.max_angle_deg;

@@ -58,7 +58,7 @@ TW_API tw_status tw_mesh_walls(tw_mesh mesh, const tw_wall_options* options, dou
     tw::MidSurfaceSettings unused;
     read_walls(options, f, settings, unused);
     if (report && (report->struct_size < sizeof(size_t) || report->struct_size > sizeof(tw_wall_report)))
-      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(f) + ": report->struct_size is not valid");
+      throw tw::Error(tw::Status::invalid_argument, std::string(f) + ": report->struct_size is not valid");
     const tw::WallAnalysis a = tw::analyse_walls(*mesh->mesh, settings);
     if (thickness) std::copy(a.thickness.begin(), a.thickness.end(), thickness);
     if (wall_class) std::copy(a.wall_class.begin(), a.wall_class.end(), wall_class);

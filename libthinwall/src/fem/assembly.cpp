@@ -16,7 +16,7 @@ namespace tw::fem {
 DofNumbering number_dofs(int32_t vertex_count, const std::vector<char>& fixed) {
   const size_t n = 6 * static_cast<size_t>(vertex_count);
   if (!fixed.empty() && fixed.size() != n)
-    throw Error(TW_ERR_INTERNAL, "number_dofs: the fixed mask needs 6 entries per vertex");
+    throw Error(Status::internal, "number_dofs: the fixed mask needs 6 entries per vertex");
   DofNumbering dofs;
   dofs.equation.assign(n, -1);
   for (size_t d = 0; d < n; ++d)
@@ -159,7 +159,7 @@ LowerCsc assemble_elements(int32_t nv, const Faces& faces, const DofNumbering& d
     for (Eigen::Index e = 0; e < count; ++e)
       if (flat[e]) {
         const Eigen::Index f = first + e;
-        throw Error(TW_ERR_MESH, "shell assembly: face " + std::to_string(f) + " (vertices " +
+        throw Error(Status::mesh, "shell assembly: face " + std::to_string(f) + " (vertices " +
                                      std::to_string(faces(f, 0)) + ", " + std::to_string(faces(f, 1)) + ", " +
                                      std::to_string(faces(f, 2)) + ") has no area");
       }

@@ -28,7 +28,7 @@ struct LowerCsc {
 class NotPositiveDefinite : public Error {
  public:
   NotPositiveDefinite(int32_t equation, const std::string& message)
-      : Error(TW_ERR_SINGULAR, message), equation_(equation) {}
+      : Error(Status::singular, message), equation_(equation) {}
   int32_t equation() const noexcept { return equation_; }
 
  private:

@@ -18,25 +18,25 @@ namespace cholesky_detail {
 
 [[noreturn]] void throw_cholmod(const cholmod_common& c, const char* what) {
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
-  throw Error(TW_ERR_INTERNAL, std::string("CHOLMOD ") + what + " failed with status " + std::to_string(c.status));
+  throw Error(Status::internal, std::string("CHOLMOD ") + what + " failed with status " + std::to_string(c.status));
 }
 
 // Checks the shape, order and finiteness of a lower-triangle CSC matrix.
 void check_lower(const LowerCsc& a) {
   const std::string who = "SparseCholesky: ";
-  if (a.n <= 0) throw Error(TW_ERR_INVALID_ARGUMENT, who + "the matrix has no equations");
+  if (a.n <= 0) throw Error(Status::invalid_argument, who + "the matrix has no equations");
   if (a.colptr.size() != static_cast<size_t>(a.n) + 1 || a.colptr[0] != 0 ||
       a.colptr[a.n] != static_cast<int64_t>(a.rowind.size()) || a.rowind.size() != a.values.size())
-    throw Error(TW_ERR_INVALID_ARGUMENT, who + "inconsistent compressed column arrays");
+    throw Error(Status::invalid_argument, who + "inconsistent compressed column arrays");
   for (int32_t j = 0; j < a.n; ++j) {
-    if (a.colptr[j + 1] < a.colptr[j]) throw Error(TW_ERR_INVALID_ARGUMENT, who + "decreasing column pointers");
+    if (a.colptr[j + 1] < a.colptr[j]) throw Error(Status::invalid_argument, who + "decreasing column pointers");
     for (int64_t k = a.colptr[j]; k < a.colptr[j + 1]; ++k) {
       const int32_t row = a.rowind[k];
       if (row < j || row >= a.n || (k > a.colptr[j] && row <= a.rowind[k - 1]))
-        throw Error(TW_ERR_INVALID_ARGUMENT, who + "column " + std::to_string(j) +
+        throw Error(Status::invalid_argument, who + "column " + std::to_string(j) +
                                                  " has rows that are not sorted, unique and in the lower triangle");
       if (!std::isfinite(a.values[k]))
-        throw Error(TW_ERR_INVALID_ARGUMENT, who + "entry (" + std::to_string(row) + ", " + std::to_string(j) +
+        throw Error(Status::invalid_argument, who + "entry (" + std::to_string(row) + ", " + std::to_string(j) +
                                                  ") is not finite");
     }
   }
@@ -100,7 +100,7 @@ void merge_pattern(const LowerCsc& a, const std::vector<std::pair<int32_t, int32
   cols.reserve(extra.size());
   for (const auto& [i, j] : extra) {
     if (i < 0 || j < 0 || i >= n || j >= n)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "SparseCholesky: extra pattern entry (" + std::to_string(i) + ", " +
+      throw Error(Status::invalid_argument, "SparseCholesky: extra pattern entry (" + std::to_string(i) + ", " +
                                                std::to_string(j) + ") is outside the " + std::to_string(n) +
                                                "-equation matrix");
     if (i != j) cols.emplace_back(std::min(i, j), std::max(i, j));
@@ -237,7 +237,7 @@ void SparseCholesky::Impl::analyse(const LowerCsc& a, const std::vector<std::pai
   if (!m.factor) throw_cholmod(m.common, "symbolic analysis");
   m.symbolic_seconds = seconds_since(start);
 
-  if (!m.factor->is_super) throw Error(TW_ERR_INTERNAL, "CHOLMOD did not return a supernodal analysis");
+  if (!m.factor->is_super) throw Error(Status::internal, "CHOLMOD did not return a supernodal analysis");
   const auto* perm = static_cast<const int64_t*>(m.factor->Perm);
   m.inverse_perm.resize(a.n);
   for (int64_t k = 0; k < a.n; ++k) m.inverse_perm[perm[k]] = k;
@@ -247,7 +247,7 @@ void SparseCholesky::Impl::analyse(const LowerCsc& a, const std::vector<std::pai
   // The gather in selected_inverse merges sorted row lists: check CHOLMOD's are sorted.
   for (int64_t s = 0; s < m.nsuper(); ++s)
     for (int64_t p = m.pi()[s] + 1; p < m.pi()[s + 1]; ++p)
-      if (m.s()[p] <= m.s()[p - 1]) throw Error(TW_ERR_INTERNAL, "CHOLMOD supernode rows are not sorted");
+      if (m.s()[p] <= m.s()[p - 1]) throw Error(Status::internal, "CHOLMOD supernode rows are not sorted");
 
   // CHOLMOD allocates L's values in its layout; our factorization fills them.
   if (!cholmod_l_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, m.factor, &m.common))
@@ -364,7 +364,7 @@ int64_t SparseCholesky::Impl::ancestor_positions(const int64_t* rows, int64_t a,
   for (int64_t b = a1, t = a2k - a1k; b < r; ++b) {
     while (t < anr && arows[t] < rows[b]) ++t;
     if (t == anr || arows[t] != rows[b])
-      throw Error(TW_ERR_INTERNAL, "supernodal factor: a row escapes its ancestor's pattern");
+      throw Error(Status::internal, "supernodal factor: a row escapes its ancestor's pattern");
     pos[b] = t;
   }
   for (int64_t b = r - 1; b >= a; --b) ends[b] = b + 1 < r && pos[b + 1] == pos[b] + 1 ? ends[b + 1] : b + 1;

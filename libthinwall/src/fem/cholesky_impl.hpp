@@ -156,7 +156,7 @@ struct SparseCholesky::Impl {
 
   // Throws TW_ERR_INTERNAL naming `what` when no factorization has succeeded (a failed refactor).
   void require_factor(const char* what) const {
-    if (!factored) throw Error(TW_ERR_INTERNAL, std::string("SparseCholesky::") + what + ": no valid factorization (the last one failed)");
+    if (!factored) throw Error(Status::internal, std::string("SparseCholesky::") + what + ": no valid factorization (the last one failed)");
   }
   // Symbolic analysis of a's pattern plus extra (METIS order, supernodes), L allocated.
   void analyse(const LowerCsc& a, const std::vector<std::pair<int32_t, int32_t>>& extra);

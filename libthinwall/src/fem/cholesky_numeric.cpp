@@ -61,7 +61,7 @@ void SparseCholesky::refactor(const LowerCsc& a, int threads) {
   Impl& m = *impl_;
   cholesky_detail::check_lower(a);
   if (a.n != m.n || a.colptr != m.pattern_colptr || a.rowind != m.pattern_rowind)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "SparseCholesky::refactor: the matrix does not have the analysed pattern (" +
+    throw Error(Status::invalid_argument, "SparseCholesky::refactor: the matrix does not have the analysed pattern (" +
                                              std::to_string(m.n) + " equations, " +
                                              std::to_string(m.pattern_rowind.size()) + " stored entries)");
   m.factor_values(a, threads);
@@ -163,7 +163,7 @@ void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std:
     double* w = buf.inverse.data();
     for (int64_t c = 0; c < nc; ++c) std::memcpy(w + c * nc + c, l + c * nr + c, sizeof(double) * (nc - c));
     dtrtri_("L", "N", &inc, w, &inc, &info, 1, 1);
-    if (info != 0) throw Error(TW_ERR_INTERNAL, "factorization: singular diagonal block after a positive pivot");
+    if (info != 0) throw Error(Status::internal, "factorization: singular diagonal block after a positive pivot");
     cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, w,
                 inc, below, ldl);
   } else {

@@ -43,7 +43,7 @@ void SparseCholesky::Impl::selinv_supernode(int64_t sn, const double* const* blo
   double* w = buf.inv_diag.data();
   for (int64_t c = 0; c < nc; ++c) std::memcpy(w + c * nc + c, l + c * nr + c, sizeof(double) * (nc - c));
   dtrtri_("L", "N", &inc, w, &inc, &info, 1, 1);
-  if (info != 0) throw Error(TW_ERR_INTERNAL, "selected inversion: singular diagonal block of the factor");
+  if (info != 0) throw Error(Status::internal, "selected inversion: singular diagonal block of the factor");
 
   if (r > 0) {
     // Y = L_RJ L_JJ^-1 = L_RJ W.
@@ -177,7 +177,7 @@ std::vector<double> SparseCholesky::inverse_entries(const std::vector<std::pair<
   for (size_t e = 0; e < entries.size(); ++e) {
     const int64_t at = m.locate(entries[e].first, entries[e].second);
     if (at < 0)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "inverse_entries: entry (" + std::to_string(entries[e].first) + ", " +
+      throw Error(Status::invalid_argument, "inverse_entries: entry (" + std::to_string(entries[e].first) + ", " +
                                                std::to_string(entries[e].second) +
                                                ") is not in the factor's pattern (add it to extra_pattern)");
     owner[e] = std::upper_bound(m.px(), m.px() + m.nsuper() + 1, at) - m.px() - 1;

@@ -41,7 +41,7 @@ IndefiniteFactor::IndefiniteFactor(const LowerCsc& pattern) : impl_(std::make_un
   m.factor = cholmod_l_analyze(&a, &m.common);
   if (!m.factor) {
     cholmod_l_finish(&m.common);
-    throw Error(TW_ERR_INTERNAL, "indefinite factor: CHOLMOD analysis failed (status " +
+    throw Error(Status::internal, "indefinite factor: CHOLMOD analysis failed (status " +
                                      std::to_string(m.common.status) + ")");
   }
 }
@@ -54,7 +54,7 @@ IndefiniteFactor::~IndefiniteFactor() {
 bool IndefiniteFactor::factorize(const LowerCsc& a) {
   Impl& m = *impl_;
   if (a.n != m.n || a.rowind.size() != m.values.size())
-    throw Error(TW_ERR_INTERNAL, "indefinite factor: the matrix does not have the analyzed pattern");
+    throw Error(Status::internal, "indefinite factor: the matrix does not have the analyzed pattern");
   std::memcpy(m.values.data(), a.values.data(), m.values.size() * sizeof(double));
   cholmod_sparse view = m.view();
   m.common.status = CHOLMOD_OK;
@@ -87,7 +87,7 @@ void IndefiniteFactor::solve(const double* b, double* x) const {
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
   cholmod_dense* out = cholmod_l_solve(CHOLMOD_A, m.factor, &rhs, &m.common);
-  if (!out) throw Error(TW_ERR_INTERNAL, "indefinite factor: CHOLMOD solve failed");
+  if (!out) throw Error(Status::internal, "indefinite factor: CHOLMOD solve failed");
   std::memcpy(x, out->x, sizeof(double) * m.n);
   cholmod_l_free_dense(&out, &m.common);
 }

@@ -69,41 +69,41 @@ std::vector<int32_t> pieces(const Mesh& mesh, int32_t& count) {
 }
 
 // Material of the options: preset, then E and nu overrides, checked.
-Material resolve_material(const tw_model_options& o) {
-  Material m = material_preset(o.material ? o.material : "pet");
+Material resolve_material(const ModelOptions& o) {
+  Material m = material_preset(o.material);
   if (!std::isfinite(o.youngs_modulus) || o.youngs_modulus < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: youngs_modulus = " + std::to_string(o.youngs_modulus) +
+    throw Error(Status::invalid_argument, "model: youngs_modulus = " + std::to_string(o.youngs_modulus) +
                                              " must be positive (Pa), or 0 for the preset's value");
   // poisson_ratio = -1 (the default) alone means "the preset's"; any other value is an override
   // that must be valid, and that only makes sense together with youngs_modulus.
   const bool keep_poisson = o.poisson_ratio == -1;
   if (!keep_poisson && !(o.poisson_ratio >= 0 && o.poisson_ratio < 0.5))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: poisson_ratio = " + std::to_string(o.poisson_ratio) +
+    throw Error(Status::invalid_argument, "model: poisson_ratio = " + std::to_string(o.poisson_ratio) +
                                              " must lie in [0, 0.5) (or be -1 for the preset's value)");
   if (!keep_poisson && o.youngs_modulus == 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: poisson_ratio overrides the preset only together with youngs_modulus");
+    throw Error(Status::invalid_argument, "model: poisson_ratio overrides the preset only together with youngs_modulus");
   if (o.youngs_modulus > 0) {
     m.youngs_modulus = o.youngs_modulus;
     if (!keep_poisson) m.poisson_ratio = o.poisson_ratio;
     m.name = "custom";
   }
   if (!(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5))
-    throw Error(TW_ERR_INVALID_ARGUMENT,
+    throw Error(Status::invalid_argument,
                 "model: poisson_ratio = " + std::to_string(m.poisson_ratio) + " must lie in [0, 0.5)");
   return m;
 }
 
 // Per-vertex thickness of the options: zero is a singular model, negative or NaN invalid.
-std::vector<double> resolve_thickness(const tw_model_options& o, int32_t nv) {
+std::vector<double> resolve_thickness(const ModelOptions& o, int32_t nv) {
   std::vector<double> t(nv, o.thickness);
   if (o.thickness_field) t.assign(o.thickness_field, o.thickness_field + nv);
   for (int32_t v = 0; v < nv; ++v) {
     const std::string where = o.thickness_field ? "thickness_field[" + std::to_string(v) + "]" : std::string("thickness");
     if (!std::isfinite(t[v]) || t[v] < 0)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "model: " + where + " = " + std::to_string(t[v]) +
+      throw Error(Status::invalid_argument, "model: " + where + " = " + std::to_string(t[v]) +
                                                " must be a positive finite thickness in metres");
     if (t[v] == 0)
-      throw Error(TW_ERR_SINGULAR, "model: " + where + " is zero: a wall without thickness has no stiffness");
+      throw Error(Status::singular, "model: " + where + " is zero: a wall without thickness has no stiffness");
   }
   return t;
 }
@@ -144,7 +144,7 @@ void choose_support(const Mesh& mesh, RigidModes& r) {
   const int32_t c = farthest([&](int32_t v) { return ab.cross((x.row(v) - x.row(a)).transpose()).squaredNorm(); });
   const Eigen::Vector3d normal = ab.cross((x.row(c) - x.row(a)).transpose());
   if (!(normal.norm() > 1e-9 * ab.squaredNorm()))
-    throw Error(TW_ERR_SINGULAR, "model (free fixture): the mesh is degenerate (all vertices on one line)");
+    throw Error(Status::singular, "model (free fixture): the mesh is degenerate (all vertices on one line)");
   int along = 0, across = 0;
   ab.cwiseAbs().maxCoeff(&along);
   normal.cwiseAbs().maxCoeff(&across);
@@ -166,26 +166,26 @@ void check_pieces(const Mesh& mesh, const Model& model, int fixture) {
     if (example[piece[v]] < 0) example[piece[v]] = v;
     if (!model.clamped.empty() && model.clamped[v]) held[piece[v]] = 1;
   }
-  if (fixture == TW_FIXTURE_FREE) {
+  if (fixture == kFixtureFree) {
     if (count > 1)
-      throw Error(TW_ERR_SINGULAR, "model (free fixture): the mesh has " + std::to_string(count) +
+      throw Error(Status::singular, "model (free fixture): the mesh has " + std::to_string(count) +
                                        " disconnected pieces; piece 2 (" + std::to_string(size[1]) +
                                        " vertices, e.g. " + vertex_text(mesh, example[1]) +
                                        ") is not connected to the rest");
     return;
   }
   if (std::none_of(held.begin(), held.end(), [](char h) { return h; }))
-    throw Error(TW_ERR_SINGULAR, "model (base fixture): nothing is clamped");
+    throw Error(Status::singular, "model (base fixture): nothing is clamped");
   for (int32_t p = 0; p < count; ++p)
     if (!held[p])
-      throw Error(TW_ERR_SINGULAR, "model (base fixture): piece " + std::to_string(p + 1) + " of " +
+      throw Error(Status::singular, "model (base fixture): piece " + std::to_string(p + 1) + " of " +
                                        std::to_string(count) + " (" + std::to_string(size[p]) + " vertices, e.g. " +
                                        vertex_text(mesh, example[p]) +
                                        ") does not touch the base clamp; it would float free (remove it, "
                                        "or use the free fixture on each piece)");
 }
 
-std::string provenance(const Model& m, const tw_model_options& o, double base_tolerance) {
+std::string provenance(const Model& m, const ModelOptions& o, double base_tolerance) {
   static const char* pinch_names[] = {"normal", "horizontal", "auto"};
   const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());
   std::ostringstream element;
@@ -200,7 +200,7 @@ std::string provenance(const Model& m, const tw_model_options& o, double base_to
   p["thickness_min"] = *range.first;
   p["thickness_max"] = *range.second;
   p["thickness_hash"] = field_hash(m.thickness);
-  p["fixture"] = m.fixture == TW_FIXTURE_FREE ? "free" : "base";
+  p["fixture"] = m.fixture == kFixtureFree ? "free" : "base";
   p["up"] = {m.up.x(), m.up.y(), m.up.z()};
   p["base_tolerance"] = base_tolerance;
   p["antipodes"] = {{"pinch", o.antipodes.pinch >= 0 && o.antipodes.pinch <= 2 ? pinch_names[o.antipodes.pinch] : "?"},
@@ -267,7 +267,7 @@ Material material_preset(const std::string& name) {
   if (key == "aluminum" || key == "al") key = "aluminium";
   for (const Material& m : presets)
     if (m.name == key) return m;
-  throw Error(TW_ERR_INVALID_ARGUMENT, "unknown material '" + name + "' (presets: " + material_names() + ")");
+  throw Error(Status::invalid_argument, "unknown material '" + name + "' (presets: " + material_names() + ")");
 }
 
 const char* material_names() {
@@ -279,25 +279,25 @@ const char* material_names() {
   return names.c_str();
 }
 
-std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_progress_fn progress, void* user,
+std::shared_ptr<Model> build_model(MeshPtr mesh, const ModelOptions& o, ProgressFn progress, void* user,
                                    const LoadPairs* load_pairs) {
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
-    throw Error(TW_ERR_MESH, "model: the mesh has no triangles");
+    throw Error(Status::mesh, "model: the mesh has no triangles");
   auto model = std::make_shared<Model>();
   Model& m = *model;
   const Mesh& surface = *mesh;
   const int32_t nv = surface.vertex_count();
   m.mesh = mesh;
   m.material = resolve_material(o);
-  if (o.fixture != TW_FIXTURE_BASE && o.fixture != TW_FIXTURE_FREE)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: fixture = " + std::to_string(o.fixture) + " is neither base (0) nor free (1)");
+  if (o.fixture != kFixtureBase && o.fixture != kFixtureFree)
+    throw Error(Status::invalid_argument, "model: fixture = " + std::to_string(o.fixture) + " is neither base (0) nor free (1)");
   m.fixture = o.fixture;
   m.up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]);
   if (!m.up.allFinite() || !(m.up.stableNorm() > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: the up axis must be a finite non-zero vector");
+    throw Error(Status::invalid_argument, "model: the up axis must be a finite non-zero vector");
   m.up.stableNormalize();
   if (!std::isfinite(o.base_tolerance) || o.base_tolerance < 0)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: base_tolerance = " + std::to_string(o.base_tolerance) +
+    throw Error(Status::invalid_argument, "model: base_tolerance = " + std::to_string(o.base_tolerance) +
                                              " must be >= 0 (metres; 0 = 1e-3 x extent along up)");
   m.thickness = resolve_thickness(o, nv);
   const int threads = resolve_threads(o.threads);
@@ -307,15 +307,15 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_p
   const double low = height.minCoeff(), extent = height.maxCoeff() - low;
   const double tolerance = o.base_tolerance > 0 ? o.base_tolerance : 1e-3 * extent;
   m.clamped.assign(nv, 0);
-  if (m.fixture == TW_FIXTURE_BASE) {
+  if (m.fixture == kFixtureBase) {
     for (int32_t v = 0; v < nv; ++v)
       if (height[v] <= low + tolerance) m.clamped[v] = 1;
   }
   if (std::all_of(m.clamped.begin(), m.clamped.end(), [](char c) { return c; }))
-    throw Error(TW_ERR_MESH, "model (base fixture): every vertex lies within base_tolerance " + std::to_string(tolerance) +
+    throw Error(Status::mesh, "model (base fixture): every vertex lies within base_tolerance " + std::to_string(tolerance) +
                                  " m of the lowest point along up, so nothing is left to deform (is up right?)");
   check_pieces(surface, m, m.fixture);
-  if (m.fixture == TW_FIXTURE_FREE) {
+  if (m.fixture == kFixtureFree) {
     m.rigid.emplace();
     m.rigid->centre = surface.vertices.colwise().mean().transpose();
     choose_support(surface, *m.rigid);
@@ -327,7 +327,7 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_p
   // Antipodes: the load partner of every vertex, whose blocks must lie in the factor's pattern.
   report_progress(progress, user, 0.0, "model: antipodes");
   m.partner.assign(nv, -1);
-  m.rule.assign(nv, TW_ANTIPODE_NONE);
+  m.rule.assign(nv, kAntipodeNone);
   LoadPairs pairs;
   if (load_pairs) {
     pairs = *load_pairs;
@@ -361,7 +361,7 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_p
     int32_t v = 0;  // the vertex owning the failing equation
     for (int32_t w = 0; w < nv; ++w)
       if (m.dof_start[w] >= 0 && m.dof_start[w] <= e.equation()) v = w;
-    throw Error(TW_ERR_SINGULAR, "model of " + surface.source + ": the stiffness is singular at " +
+    throw Error(Status::singular, "model of " + surface.source + ": the stiffness is singular at " +
                                      vertex_text(surface, v) +
                                      " (a mechanism: a piece or a fold of the surface is not held) [" + e.what() + "]");
   }
@@ -370,8 +370,7 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_p
     compute_rigid_modes(m, threads);
   }
 
-  tw_model_info& info = m.info;
-  info.struct_size = sizeof(tw_model_info);
+  ModelInfo& info = m.info;
   info.vertices = nv;
   info.dofs = m.factor->size();
   info.clamped_vertices = static_cast<int32_t>(std::count(m.clamped.begin(), m.clamped.end(), 1));
@@ -387,7 +386,7 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& o, tw_p
   const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());
   info.min_thickness = *range.first;
   info.max_thickness = *range.second;
-  m.provenance_json = provenance(m, o, m.fixture == TW_FIXTURE_BASE ? tolerance : 0.0);
+  m.provenance_json = provenance(m, o, m.fixture == kFixtureBase ? tolerance : 0.0);
   report_progress(progress, user, 1.0, "model: done");
   return model;
 }

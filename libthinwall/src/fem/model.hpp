@@ -15,8 +15,48 @@
 #include "fem/assembly.hpp"
 #include "fem/cholesky.hpp"
 #include "mesh/mesh.hpp"
+#include "mesh/raycast.hpp"
 
 namespace tw::fem {
+
+// How the model is held (values of tw_fixture).
+enum Fixture : int { kFixtureBase = 0, kFixtureFree = 1 };
+
+// Flags of a stiffness-map vertex (values of the C ABI's TW_MAP_*).
+enum MapFlag : int32_t { kMapPaired = 1, kMapSingle = 2, kMapClamped = 4, kMapInner = 8, kMapSolid = 16 };
+
+// Material, thickness and fixture of a model (defaults of tw_model_options; the surface choice is
+// fem/surface_model.hpp's SurfaceSettings).
+struct ModelOptions {
+  std::string material = "pet";            // preset name (case-insensitive)
+  double youngs_modulus = 0;               // Pa; > 0 overrides the preset
+  double poisson_ratio = -1;               // -1 = the preset's; else in [0, 0.5), only with youngs_modulus
+  double thickness = 3.5e-4;               // metres, used where thickness_field is null
+  const double* thickness_field = nullptr; // per-vertex thickness (nv values), borrowed for the call
+  int fixture = kFixtureBase;
+  double up[3] = {0, 0, 1};
+  double base_tolerance = 0;               // metres; 0 = 1e-3 x extent along up
+  AntipodeOptions antipodes;               // how each vertex's load partner is found
+  int threads = 0;                         // 0 = all cores
+};
+
+// Sizes and timings of a model (the fields of tw_model_info, in its order).
+struct ModelInfo {
+  int32_t vertices = 0, dofs = 0, clamped_vertices = 0;
+  int64_t nnz_stiffness = 0;  // nonzeros of the assembled lower triangle
+  int64_t nnz_factor = 0;     // nonzeros of the Cholesky factor
+  double assembly_seconds = 0, symbolic_seconds = 0, numeric_seconds = 0;
+  double youngs_modulus = 0, poisson_ratio = 0, min_thickness = 0, max_thickness = 0;
+  int32_t surface = 0;          // SurfaceChoice that was modelled (as-is or mid-surface)
+  int32_t inner_vertices = 0;   // vertices of the mesh flagged kMapInner
+  double wall_median = 0;       // measured wall over the outer face (m); 0 on a single surface
+  double wall_share = 0;        // area share of the mesh in solid walls
+  double self_pinch_share = 0;  // as-is model: share of the paired area pinching a wall against itself
+  double factor_flops = 0;      // flops of the numeric factorization
+  double inversion_flops = 0;   // flops of the selected inversion a stiffness map runs
+  int32_t paired_vertices = 0;  // load pairs (vertex, partner), both free, in the factor's pattern
+  int32_t reused_analysis = 0;  // 1: the symbolic analysis came from an earlier model
+};
 
 // E (Pa), nu, density (kg/m^3) of a named preset; throws TW_ERR_INVALID_ARGUMENT listing names.
 struct Material {
@@ -50,8 +90,8 @@ struct SurfaceTransfer {
   MeshPtr user_mesh;
   std::vector<int32_t> anchor;   // per user vertex: the model vertex beneath it (-1: not a contact)
   std::vector<int32_t> partner;  // per user vertex: its outer-face partner across the object (-1 none)
-  std::vector<int32_t> rule;     // tw_antipode_rule of each partner
-  std::vector<int32_t> flags;    // per user vertex: TW_MAP_INNER (and TW_MAP_SOLID) bits, else 0
+  std::vector<int32_t> rule;     // AntipodeRule of each partner
+  std::vector<int32_t> flags;    // per user vertex: kMapInner (and kMapSolid) bits, else 0
 };
 
 // Vertex pairs (of the model's mesh) loaded together, given instead of the model's own antipodes.
@@ -61,17 +101,17 @@ struct Model {
   MeshPtr mesh;
   Material material;
   std::vector<double> thickness;  // per vertex, metres
-  int fixture = TW_FIXTURE_BASE;
+  int fixture = kFixtureBase;
   Eigen::Vector3d up{0, 0, 1};
   std::vector<char> clamped;       // per vertex
   // First of the six equation numbers (ux uy uz rx ry rz) of each vertex in the reduced system,
   // -1 for a clamped vertex. Translation k of vertex v is equation dof_start[v] + k.
   std::vector<int32_t> dof_start;
   std::vector<int32_t> partner;    // antipode partner of each vertex (-1 none), in the pattern
-  std::vector<int32_t> rule;       // tw_antipode_rule of each partner
+  std::vector<int32_t> rule;       // AntipodeRule of each partner
   std::unique_ptr<SparseCholesky> factor;
   std::optional<RigidModes> rigid; // set for the free fixture only
-  tw_model_info info{};
+  ModelInfo info;
   std::string provenance_json;     // material, thickness, fixture, options, mesh hash, version
   std::shared_ptr<const SurfaceTransfer> transfer;  // set when the model lives on a mid-surface
 
@@ -88,7 +128,7 @@ DofNumbering model_dofs(const Model& model);
 // pairs into the factor's pattern instead, leaving partner at -1), factors once.
 // Throws TW_ERR_SINGULAR (nothing clamped, disconnected piece, zero thickness) or
 // TW_ERR_INVALID_ARGUMENT (bad material or thickness), naming the cause.
-std::shared_ptr<Model> build_model(MeshPtr mesh, const tw_model_options& options, tw_progress_fn progress, void* user,
+std::shared_ptr<Model> build_model(MeshPtr mesh, const ModelOptions& options, ProgressFn progress, void* user,
                                    const LoadPairs* load_pairs = nullptr);
 
 // Translational compliance block between vertices i and j as the fixture defines it: gc_ij itself

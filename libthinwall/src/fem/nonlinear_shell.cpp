@@ -13,7 +13,7 @@ NonlinearShell::NonlinearShell(const Vertices& vertices, const Faces& faces, con
                                const Isotropic& material, DofNumbering dofs, int threads)
     : vertices_(vertices), faces_(faces), dofs_(std::move(dofs)), threads_(resolve_threads(threads)) {
   if (!dofs_.pinned.empty())
-    throw Error(TW_ERR_INTERNAL, "nonlinear shell: pinned DOFs are not supported (eliminate them)");
+    throw Error(Status::internal, "nonlinear shell: pinned DOFs are not supported (eliminate them)");
   elements_.resize(faces.rows());
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     const double t = (thickness[faces(f, 0)] + thickness[faces(f, 1)] + thickness[faces(f, 2)]) / 3;
@@ -21,7 +21,7 @@ NonlinearShell::NonlinearShell(const Vertices& vertices, const Faces& faces, con
       elements_[f] = corotational_triangle(vertices.row(faces(f, 0)).transpose(), vertices.row(faces(f, 1)).transpose(),
                                            vertices.row(faces(f, 2)).transpose(), t, material);
     } catch (const Error&) {
-      throw Error(TW_ERR_MESH, "nonlinear shell: face " + std::to_string(f) + " has no area");
+      throw Error(Status::mesh, "nonlinear shell: face " + std::to_string(f) + " has no area");
     }
   }
 }

@@ -200,16 +200,16 @@ void locate_critical(PathResult& r, const std::vector<double>& arc) {
 
 PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& o) {
   if (load.size() != shell.equations() || !(load.norm() > 0) || !load.allFinite())
-    throw Error(TW_ERR_INVALID_ARGUMENT, "path following: the reference load must be finite, non-zero and of the shell's size");
+    throw Error(Status::invalid_argument, "path following: the reference load must be finite, non-zero and of the shell's size");
   if (!(o.first_increment > 0) || !(o.final_load > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "path following: first_increment and final_load must be positive");
+    throw Error(Status::invalid_argument, "path following: first_increment and final_load must be positive");
   PathResult r;
   Tracer tracer(shell, load, o, r);
   PathPoint start;
   start.state = shell.initial_state();
   start.measure = o.measure ? o.measure(start.state) : 0;
   if (!tracer.factor_at(start.state))
-    throw Error(TW_ERR_SINGULAR, "path following: the initial tangent is singular (a mechanism)");
+    throw Error(Status::singular, "path following: the initial tangent is singular (a mechanism)");
   start.negative_pivots = tracer.negative_pivots();
   r.points.push_back(std::move(start));
   std::vector<double> arc{0.0};

@@ -16,7 +16,7 @@ int32_t resolve_partner(const Model& model, int32_t vertex, int32_t partner) {
   const int32_t nv = model.mesh->vertex_count();
   if (partner == -2) partner = model.partner[vertex] == vertex ? -1 : model.partner[vertex];
   if (partner < -1 || partner >= nv || partner == vertex)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: partner " + std::to_string(partner) +
+    throw Error(Status::invalid_argument, "pinch curve: partner " + std::to_string(partner) +
                                              " must be -2 (the antipode), -1 (none) or another vertex of the " +
                                              std::to_string(nv) + "-vertex mesh");
   return partner;
@@ -64,17 +64,17 @@ PinchCurve pinch_curve(const Model& model, int32_t vertex, const PinchCurveOptio
   const Mesh& mesh = *model.mesh;
   const int32_t nv = mesh.vertex_count();
   if (model.transfer)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: the model lives on the mid-surface of a solid wall; the "
+    throw Error(Status::invalid_argument, "pinch curve: the model lives on the mid-surface of a solid wall; the "
                                          "nonlinear curve is only available on as-is surface models (surface = as-is)");
   if (vertex < 0 || vertex >= nv)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: vertex " + std::to_string(vertex) + " is not in the " +
+    throw Error(Status::invalid_argument, "pinch curve: vertex " + std::to_string(vertex) + " is not in the " +
                                              std::to_string(nv) + "-vertex mesh");
   if (model.clamped[vertex])
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: vertex " + std::to_string(vertex) + " is clamped by the fixture");
+    throw Error(Status::invalid_argument, "pinch curve: vertex " + std::to_string(vertex) + " is clamped by the fixture");
   if (!std::isfinite(o.force_max) || !(o.force_max > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: force_max " + std::to_string(o.force_max) + " N must be positive");
+    throw Error(Status::invalid_argument, "pinch curve: force_max " + std::to_string(o.force_max) + " N must be positive");
   if (o.steps < 1 || o.steps > 10000)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "pinch curve: steps " + std::to_string(o.steps) + " must be in 1..10000");
+    throw Error(Status::invalid_argument, "pinch curve: steps " + std::to_string(o.steps) + " must be in 1..10000");
   PinchCurve c;
   c.vertex = vertex;
   c.partner = resolve_partner(model, vertex, o.partner);

@@ -41,7 +41,7 @@ ReferenceFactorization time_reference_factorization(const Model& model, int thre
   cholmod_l_free_factor(&l, &c);
   cholmod_l_finish(&c);
   if (!factored)
-    throw Error(TW_ERR_INTERNAL, "reference factorization: CHOLMOD failed with status " + std::to_string(status));
+    throw Error(Status::internal, "reference factorization: CHOLMOD failed with status " + std::to_string(status));
   return out;
 }
 

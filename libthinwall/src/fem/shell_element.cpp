@@ -157,7 +157,7 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& p0, const Eigen::Vector3d&
   const Eigen::Vector3d n = a.cross(b);
   const double twice_area = n.norm();
   if (!(twice_area > 1e-300 && twice_area > 1e-14 * a.squaredNorm()))
-    throw Error(TW_ERR_MESH, "shell element: a triangle has no area");
+    throw Error(Status::mesh, "shell element: a triangle has no area");
   // Local frame: e1 along edge 0-1, e3 the triangle normal.
   Matrix3 frame;  // rows e1 e2 e3
   frame.row(0) = a.normalized();

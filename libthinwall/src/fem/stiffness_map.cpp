@@ -19,15 +19,15 @@ namespace {
 using Block = Eigen::Matrix3d;
 
 const char* method_name(int method) {
-  return method == TW_MAP_BLOCKED_SOLVES ? "blocked_solves" : "selected_inversion";
+  return method == kMapBlockedSolves ? "blocked_solves" : "selected_inversion";
 }
 
 // One load case per vertex of the map's mesh: the model vertices x and y (-1 none) loaded
-// together, the map vertex's partner and rule, and extra flags (TW_MAP_INNER, TW_MAP_SOLID).
+// together, the map vertex's partner and rule, and extra flags (kMapInner, kMapSolid).
 // On an as-is model the map's mesh is the model's (x = the vertex, y = its antipode); on a
 // mid-surface model it is the user's mesh, each outer vertex loaded at the model vertex beneath it.
 struct LoadCase {
-  int32_t x = -1, y = -1, partner = -1, rule = TW_ANTIPODE_NONE, flags = 0;
+  int32_t x = -1, y = -1, partner = -1, rule = kAntipodeNone, flags = 0;
 };
 
 // The load cases of every vertex of the map's mesh.
@@ -49,7 +49,7 @@ std::vector<LoadCase> load_cases(const Model& model) {
     c.x = t.anchor[v];
     if (c.x < 0) continue;
     c.partner = t.partner[v];
-    c.rule = c.partner >= 0 ? t.rule[v] : TW_ANTIPODE_NONE;
+    c.rule = c.partner >= 0 ? t.rule[v] : kAntipodeNone;
     c.y = c.partner >= 0 ? t.anchor[std::size_t(c.partner)] : -1;
     if (c.y == c.x) c.y = -1;
   }
@@ -69,7 +69,7 @@ struct Blocks {
 
 // Selected inversion: one pass of Takahashi recurrences yields every block at once.
 Blocks blocks_by_selected_inversion(const Model& model, const std::vector<LoadCase>& cases, int threads,
-                                    tw_progress_fn progress, void* user) {
+                                    ProgressFn progress, void* user) {
   const int32_t nv = model.mesh->vertex_count();
   const SparseCholesky& factor = *model.factor;
   std::vector<std::pair<int32_t, int32_t>> entries;
@@ -83,7 +83,7 @@ Blocks blocks_by_selected_inversion(const Model& model, const std::vector<LoadCa
   for (const LoadCase& c : cases)
     if (free_pair(model, c)) {
       if (!factor.in_pattern(model.dof_start[c.x], model.dof_start[c.y]))
-        throw Error(TW_ERR_INTERNAL, "stiffness map: the pair of vertices " + std::to_string(c.x) + " and " +
+        throw Error(Status::internal, "stiffness map: the pair of vertices " + std::to_string(c.x) + " and " +
                                          std::to_string(c.y) + " is not in the factor's pattern");
       add_block(c.x, c.y);
     }
@@ -108,7 +108,7 @@ Blocks blocks_by_selected_inversion(const Model& model, const std::vector<LoadCa
 // Reference path: unit loads at the three translations of every free vertex, block_size
 // right-hand sides per solve, the blocks spread over the threads (one CHOLMOD workspace each).
 Blocks blocks_by_blocked_solves(const Model& model, const std::vector<LoadCase>& cases, int threads, int block_size,
-                                tw_progress_fn progress, void* user) {
+                                ProgressFn progress, void* user) {
   const int32_t nv = model.mesh->vertex_count();
   const SparseCholesky& factor = *model.factor;
   const int64_t n = factor.size();
@@ -166,25 +166,25 @@ std::string provenance_of(const Model& model, double force, int method, int bloc
   if (!p.is_object()) p = json::Json::object();
   p["force"] = force;
   p["method"] = method_name(method);
-  if (method == TW_MAP_BLOCKED_SOLVES) p["block_size"] = block_size;
+  if (method == kMapBlockedSolves) p["block_size"] = block_size;
   return json::dump(p);
 }
 
 }  // namespace
 
-StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_options& options,
-                                      tw_progress_fn progress, void* user) {
+StiffnessMapPtr compute_stiffness_map(const Model& model, const StiffnessOptions& options,
+                                      ProgressFn progress, void* user) {
   const double force = options.force;
   if (!std::isfinite(force) || !(force > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "stiffness map: force " + std::to_string(force) + " N must be positive and finite");
-  const int method = options.method == TW_MAP_AUTO ? TW_MAP_SELECTED_INVERSION : options.method;
-  if (method != TW_MAP_SELECTED_INVERSION && method != TW_MAP_BLOCKED_SOLVES)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "stiffness map: method " + std::to_string(options.method) +
+    throw Error(Status::invalid_argument, "stiffness map: force " + std::to_string(force) + " N must be positive and finite");
+  const int method = options.method == kMapAuto ? kMapSelectedInversion : options.method;
+  if (method != kMapSelectedInversion && method != kMapBlockedSolves)
+    throw Error(Status::invalid_argument, "stiffness map: method " + std::to_string(options.method) +
                                              " is not a tw_map_method (0 auto, 1 selected inversion, 2 blocked solves)");
-  if (method == TW_MAP_BLOCKED_SOLVES && (options.block_size < 1 || options.block_size > 256))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "stiffness map: block_size " + std::to_string(options.block_size) +
+  if (method == kMapBlockedSolves && (options.block_size < 1 || options.block_size > 256))
+    throw Error(Status::invalid_argument, "stiffness map: block_size " + std::to_string(options.block_size) +
                                              " must be in 1..256 (16 to 64 is fastest)");
-  if (!model.factor || !model.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "stiffness map: the model has no factorization");
+  if (!model.factor || !model.mesh) throw Error(Status::invalid_argument, "stiffness map: the model has no factorization");
   const int threads = resolve_threads(options.threads);
   const MeshPtr on = model.transfer ? model.transfer->user_mesh : model.mesh;  // the map's mesh
   const Mesh& mesh = *on;
@@ -192,7 +192,7 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_opt
   const std::vector<LoadCase> cases = load_cases(model);
 
   report_progress(progress, user, 0.0, "stiffness map: starting");
-  const Blocks g = method == TW_MAP_SELECTED_INVERSION
+  const Blocks g = method == kMapSelectedInversion
                        ? blocks_by_selected_inversion(model, cases, threads, progress, user)
                        : blocks_by_blocked_solves(model, cases, threads, options.block_size, progress, user);
   report_progress(progress, user, 0.95, "stiffness map: loads and displacements");
@@ -204,7 +204,7 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_opt
   map->displacement.assign(3 * size_t(nv), 0.0);
   map->partner_displacement.assign(3 * size_t(nv), 0.0);
   map->partner.assign(nv, -1);
-  map->rule.assign(nv, TW_ANTIPODE_NONE);
+  map->rule.assign(nv, kAntipodeNone);
   map->flags.assign(nv, 0);
   map->compliance.assign(9 * size_t(nv), 0.0);
   for (int32_t v = 0; v < nv; ++v) {
@@ -219,7 +219,7 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_opt
     map->rule[v] = c.rule;
     if (model.dof_start[x] < 0) {
       map->stiffness[v] = std::numeric_limits<double>::infinity();
-      map->flags[v] |= TW_MAP_CLAMPED;
+      map->flags[v] |= kMapClamped;
       continue;
     }
     const Eigen::Vector3d fx = -force * mesh.normals.row(v).transpose();
@@ -233,13 +233,13 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_opt
       const Block pxy = project_block(model, x, y, gxy), pyy = project_block(model, y, y, gyy);
       ux += pxy * fy;
       uy = pxy.transpose() * fx + pyy * fy;
-      map->flags[v] |= TW_MAP_PAIRED;
+      map->flags[v] |= kMapPaired;
     } else {
-      map->flags[v] |= TW_MAP_SINGLE;
+      map->flags[v] |= kMapSingle;
     }
     const double s = force / ux.norm();
     if (!std::isfinite(s) || !ux.allFinite() || !uy.allFinite())
-      throw Error(TW_ERR_SINGULAR, "stiffness map: vertex " + std::to_string(v) +
+      throw Error(Status::singular, "stiffness map: vertex " + std::to_string(v) +
                                        " has a non-finite or zero displacement under its pinch load (|u| = " +
                                        std::to_string(ux.norm()) + " m): the model is singular there");
     map->stiffness[v] = s;
@@ -265,16 +265,16 @@ StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double
   map->partner_displacement.assign(3 * size_t(nv), 0.0);
   map->partner.assign(nv, -1);
   if (!partner.empty()) map->partner = partner;
-  map->rule.assign(nv, TW_ANTIPODE_NONE);
+  map->rule.assign(nv, kAntipodeNone);
   map->flags.assign(nv, 0);
   map->compliance.assign(9 * size_t(nv), 0.0);
   for (int32_t v = 0; v < nv; ++v) {
     const Eigen::Vector3d n = mesh->normals.row(v).transpose();
     if (std::isinf(stiffness[v])) {
-      map->flags[v] = TW_MAP_CLAMPED;
+      map->flags[v] = kMapClamped;
       continue;
     }
-    map->flags[v] = map->partner[v] >= 0 ? TW_MAP_PAIRED : TW_MAP_SINGLE;
+    map->flags[v] = map->partner[v] >= 0 ? kMapPaired : kMapSingle;
     const Eigen::Vector3d u = -(force / stiffness[v]) * n;
     Eigen::Map<Eigen::Vector3d>(map->displacement.data() + 3 * size_t(v)) = u;
     Eigen::Map<Eigen::Matrix3d>(map->compliance.data() + 9 * size_t(v)) = (n * n.transpose()) / stiffness[v];

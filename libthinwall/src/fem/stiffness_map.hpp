@@ -10,6 +10,17 @@
 
 namespace tw::fem {
 
+// How the map is computed (values of tw_map_method).
+enum MapMethod : int { kMapAuto = 0, kMapSelectedInversion = 1, kMapBlockedSolves = 2 };
+
+// Settings of the map (defaults of tw_stiffness_options).
+struct StiffnessOptions {
+  double force = 10;          // grasp force F (N) of the paired load
+  int method = kMapAuto;
+  int block_size = 32;        // right-hand sides per block for kMapBlockedSolves
+  int threads = 0;            // 0 = all cores
+};
+
 // Plain per-vertex arrays (row-major), owned with the mesh they live on.
 struct StiffnessMap {
   MeshPtr mesh;
@@ -18,8 +29,8 @@ struct StiffnessMap {
   std::vector<double> displacement;          // nv x 3, u_x
   std::vector<double> partner_displacement;  // nv x 3, u_y (zero when no partner)
   std::vector<int32_t> partner;              // nv, -1 none
-  std::vector<int32_t> rule;                 // nv, tw_antipode_rule
-  std::vector<int32_t> flags;                // nv, TW_MAP_* bits
+  std::vector<int32_t> rule;                 // nv, AntipodeRule
+  std::vector<int32_t> flags;                // nv, MapFlag bits
   std::vector<double> compliance;            // nv x 9, G_xx
   std::string provenance_json;
 };
@@ -27,8 +38,8 @@ struct StiffnessMap {
 using StiffnessMapPtr = std::shared_ptr<const StiffnessMap>;
 
 // Computes the map from the model's one factorization (selected inversion, or blocked solves).
-StiffnessMapPtr compute_stiffness_map(const Model& model, const tw_stiffness_options& options,
-                                      tw_progress_fn progress, void* user);
+StiffnessMapPtr compute_stiffness_map(const Model& model, const StiffnessOptions& options,
+                                      ProgressFn progress, void* user);
 
 // A map from per-vertex stiffness s (N/m, checked by the caller: > 0, +inf = clamped) and
 // partners (empty = none): u = -(F / s) n, G = (1 / s) n n^T, e.g. from an external FEM result.

@@ -73,20 +73,20 @@ std::vector<double> carried_field(const Mesh& user, const MidSurface& mid, const
 
 // The transfer from the mid-surface back to the user's mesh: anchors, partners across the
 // object (rays crossing every face without an outer vertex), flags.
-std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid, tw_antipode_options antipodes,
+std::shared_ptr<SurfaceTransfer> transfer_of(MeshPtr user, const MidSurface& mid, AntipodeOptions antipodes,
                                              double max_wall, int threads) {
   const int32_t nv = user->vertex_count();
   auto t = std::make_shared<SurfaceTransfer>();
   t->user_mesh = user;
   t->anchor.assign(std::size_t(nv), -1);
   t->partner.assign(std::size_t(nv), -1);
-  t->rule.assign(std::size_t(nv), TW_ANTIPODE_NONE);
+  t->rule.assign(std::size_t(nv), kAntipodeNone);
   t->flags.assign(std::size_t(nv), 0);
   std::vector<char> outer(std::size_t(nv), 0);
   for (int32_t v = 0; v < nv; ++v) {
     const int32_t c = mid.wall_class[std::size_t(v)];
     if (c != kWallOuter) {
-      t->flags[std::size_t(v)] = TW_MAP_INNER | (c == kWallSolid ? TW_MAP_SOLID : 0);
+      t->flags[std::size_t(v)] = kMapInner | (c == kWallSolid ? kMapSolid : 0);
       continue;
     }
     outer[std::size_t(v)] = 1;
@@ -105,8 +105,8 @@ MidSurface midsurface_of(const Mesh& mesh, const WallAnalysis& walls, const Surf
   try {
     return build_midsurface(mesh, walls, s.midsurface);
   } catch (const Error& e) {
-    if (s.surface != kSurfaceAuto || e.status() != TW_ERR_MESH) throw;
-    throw Error(TW_ERR_MESH, "model of " + mesh.source + ": " + walls.summary +
+    if (s.surface != kSurfaceAuto || e.status() != Status::mesh) throw;
+    throw Error(Status::mesh, "model of " + mesh.source + ": " + walls.summary +
                                  ", but its mid-surface could not be built (" + e.what() +
                                  "); surface = as_is models the mesh as given");
   }
@@ -114,19 +114,19 @@ MidSurface midsurface_of(const Mesh& mesh, const WallAnalysis& walls, const Surf
 
 }  // namespace
 
-ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, const SurfaceSettings& s,
-                             tw_progress_fn progress, void* user) {
+ModelPtr build_surface_model(MeshPtr mesh, const ModelOptions& options, const SurfaceSettings& s,
+                             ProgressFn progress, void* user) {
   if (s.surface != kSurfaceAuto && s.surface != kSurfaceAsIs && s.surface != kSurfaceMidsurface)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "model: surface = " + std::to_string(s.surface) +
+    throw Error(Status::invalid_argument, "model: surface = " + std::to_string(s.surface) +
                                              " is not auto (0), as_is (1) or midsurface (2)");
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
-    throw Error(TW_ERR_MESH, "model: the mesh has no triangles");
+    throw Error(Status::mesh, "model: the mesh has no triangles");
   const WallAnalysis walls = analyse_walls(*mesh, s.walls);
   const bool on_mid = s.surface == kSurfaceMidsurface || (s.surface == kSurfaceAuto && walls.solid_walled);
   std::shared_ptr<Model> model;
   if (!on_mid) {
     if (s.measured_thickness)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "model of " + mesh->source + ": a measured thickness needs a solid wall, "
+      throw Error(Status::invalid_argument, "model of " + mesh->source + ": a measured thickness needs a solid wall, "
                                            "and this mesh is modelled as given (" + walls.summary + ")");
     model = build_model(mesh, options, progress, user);
     model->info.surface = kSurfaceAsIs;
@@ -141,7 +141,7 @@ ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, cons
       if (transfer->anchor[std::size_t(v)] >= 0 && p >= 0)
         pairs.emplace_back(transfer->anchor[std::size_t(v)], transfer->anchor[std::size_t(p)]);
     }
-    tw_model_options o = options;
+    ModelOptions o = options;
     std::vector<double> thickness;
     if (s.measured_thickness)
       thickness = mid.thickness;
@@ -151,7 +151,7 @@ ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, cons
     model = build_model(mid.mesh, o, progress, user, &pairs);
     model->info.surface = kSurfaceMidsurface;
     model->info.inner_vertices =
-        int32_t(std::count_if(transfer->flags.begin(), transfer->flags.end(), [](int32_t f) { return f & TW_MAP_INNER; }));
+        int32_t(std::count_if(transfer->flags.begin(), transfer->flags.end(), [](int32_t f) { return f & kMapInner; }));
     model->transfer = std::move(transfer);
   }
   model->info.wall_median = walls.solid_walled ? walls.median : 0.0;

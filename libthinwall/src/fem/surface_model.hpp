@@ -21,9 +21,9 @@ struct SurfaceSettings {
 // Analyses the walls, then builds the model on the chosen surface. On the mid-surface every
 // outer-face vertex of mesh is anchored to the model vertex beneath it (the largest barycentric
 // weight: a snap, so each pair lies in the factor's pattern) and paired with the outer-face vertex
-// across the object; inner, lip and solid vertices are flagged TW_MAP_INNER. The thickness is the
+// across the object; inner, lip and solid vertices are flagged kMapInner. The thickness is the
 // user's (a field is carried over from the nearest outer-face vertex) unless measured_thickness.
-ModelPtr build_surface_model(MeshPtr mesh, const tw_model_options& options, const SurfaceSettings& settings,
-                             tw_progress_fn progress, void* user);
+ModelPtr build_surface_model(MeshPtr mesh, const ModelOptions& options, const SurfaceSettings& settings,
+                             ProgressFn progress, void* user);
 
 }  // namespace tw::fem

@@ -49,7 +49,7 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eige
 double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
                      const WrenchSpace& space) {
   if (!(space.torque_scale > 0) || space.edges < 3 || !(space.friction >= 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
+    throw Error(Status::invalid_argument, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
   Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(points, normals, space);
   if (w.cols() < 7) return 0.0;
   // Fewer than six independent directions: some wrench cannot be resisted.
@@ -77,7 +77,7 @@ double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vect
   const std::string message = messages ? messages : "";
   std::free(messages);
   if (code == qh_ERRsingular) return 0.0;  // the wrenches lie in a hyperplane: no ball around the origin
-  if (code != 0) throw Error(TW_ERR_INTERNAL, "ferrari_canny: qhull failed: " + message.substr(0, 300));
+  if (code != 0) throw Error(Status::internal, "ferrari_canny: qhull failed: " + message.substr(0, 300));
   return epsilon > 0 ? epsilon : 0.0;
 }
 

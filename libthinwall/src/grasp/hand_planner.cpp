@@ -187,8 +187,8 @@ bool evaluate(const Context& c, const Candidate& k, HandGrasp& g, HandPlanStats&
 // Indices of grasps (sorted best first) kept by suppression: centres closer than the distance
 // with approach axes within the angle count as duplicates.
 std::vector<size_t> suppress(const std::vector<HandGrasp>& sorted, const HandPlanOptions& o, int32_t top) {
-  std::vector<tw_grasp> proxies(sorted.size());
-  std::vector<const tw_grasp*> pointers;
+  std::vector<GraspValues> proxies(sorted.size());
+  std::vector<const GraspValues*> pointers;
   for (size_t i = 0; i < sorted.size(); ++i) {
     for (int a = 0; a < 3; ++a) {
       proxies[i].centre[a] = sorted[i].centre[a];
@@ -208,12 +208,12 @@ void sort_by_key(std::vector<HandGrasp>& grasps) {
 void validate(const HandPlanOptions& o, const char* function) {
   auto count = [&](int value, const char* name, int lo, int hi) {
     if (value < lo || value > hi)
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": hand plan option " + name + " = " +
+      throw Error(Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
                                                std::to_string(value) + " must be in " + std::to_string(lo) + ".." + std::to_string(hi));
   };
   auto length = [&](double value, const char* name, bool positive) {
     if (!std::isfinite(value) || value < 0 || (positive && value == 0))
-      throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": hand plan option " + name + " = " +
+      throw Error(Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
                                                std::to_string(value) + " must be a finite number " + (positive ? "> 0" : ">= 0"));
   };
   count(o.approaches, "approaches", 1, 10000);
@@ -231,15 +231,15 @@ void validate(const HandPlanOptions& o, const char* function) {
   length(o.nms_distance, "nms_distance", false);
   length(o.nms_angle_deg, "nms_angle_deg", false);
   if (o.standoff < o.clearance)
-    throw Error(TW_ERR_INVALID_ARGUMENT, std::string(function) + ": hand plan option standoff must be >= clearance");
+    throw Error(Status::invalid_argument, std::string(function) + ": hand plan option standoff must be >= clearance");
 }
 
 HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, const gripper::Hand& hand,
-                       const gripper::GripperCollision& collision, const HandPlanOptions& o, tw_progress_fn progress,
+                       const gripper::GripperCollision& collision, const HandPlanOptions& o, ProgressFn progress,
                        void* user) {
   validate(o, "tw_hand_plan");
   if (!map.mesh || map.mesh->hash != model.mesh->hash || map.compliance.size() != 9 * size_t(model.mesh->vertex_count()))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "tw_hand_plan: the stiffness map does not live on the model's mesh");
+    throw Error(Status::invalid_argument, "tw_hand_plan: the stiffness map does not live on the model's mesh");
   report_progress(progress, user, 0.0, "hand: features");
   const Mesh& mesh = *model.mesh;
   const auto object = gripper::object_collision(model.mesh);
@@ -317,7 +317,7 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
 
   json::Json p;
   p["planner"] = "hand";
-  p["library_version"] = tw_version_string();
+  p["library_version"] = TW_LIBRARY_VERSION;
   p["mesh_hash"] = mesh.hash;
   p["hand"] = {{"name", hand.model->name}, {"urdf", hand.model->source}, {"config", hand.config_path},
                {"derivation", hand.derivation}, {"fingers", hand.fingers.size()}};

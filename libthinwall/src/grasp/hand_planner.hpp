@@ -16,7 +16,7 @@ namespace tw::grasp {
 
 // What the hand planner samples and how it scores (docs/scores.md, "Hands").
 struct HandPlanOptions {
-  tw_score_options scores{};      // the score room's weights, grasp force F_G, up axis
+  score::ScoreOptions scores;      // the score room's weights, grasp force F_G, up axis
   int approaches = 48;            // approach directions (a Fibonacci sphere around the object)
   int rolls = 6;                  // rolls about each approach, evenly over a turn
   int spreads = 3;                // spread drive values, evenly over [0, spread_max]
@@ -71,6 +71,6 @@ void validate(const HandPlanOptions& options, const char* function);
 // (the compliance blocks G_xx rank the candidates before the coupling); deterministic per seed.
 HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, const gripper::Hand& hand,
                        const gripper::GripperCollision& collision, const HandPlanOptions& options,
-                       tw_progress_fn progress, void* user);
+                       ProgressFn progress, void* user);
 
 }  // namespace tw::grasp

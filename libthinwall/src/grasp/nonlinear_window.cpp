@@ -43,15 +43,15 @@ double deflection_at_force(const fem::PinchCurve& c, double force) {
 
 GraspSetPtr nonlinear_force_window(const GraspSet& set, const fem::Model& model, const NonlinearWindowOptions& o,
                                    const fem::FractionProgress& progress) {
-  if (o.top < 0) throw Error(TW_ERR_INVALID_ARGUMENT, "nonlinear window: top " + std::to_string(o.top) + " must be >= 0");
-  if (!(o.delta_max > 0)) throw Error(TW_ERR_INVALID_ARGUMENT, "nonlinear window: delta_max must be positive");
+  if (o.top < 0) throw Error(Status::invalid_argument, "nonlinear window: top " + std::to_string(o.top) + " must be >= 0");
+  if (!(o.delta_max > 0)) throw Error(Status::invalid_argument, "nonlinear window: delta_max must be positive");
   auto out = std::make_shared<GraspSet>(set);
   const size_t count = std::min<size_t>(static_cast<size_t>(o.top), out->grasps.size());
   const int32_t nv = model.mesh->vertex_count();
   for (size_t i = 0; i < count; ++i) {
-    tw_grasp& g = out->grasps[i].data;
+    GraspValues& g = out->grasps[i].data;
     if (g.vertex[0] < 0 || g.vertex[0] >= nv || g.vertex[1] < 0 || g.vertex[1] >= nv)
-      throw Error(TW_ERR_INVALID_ARGUMENT, "nonlinear window: grasp " + std::to_string(i) +
+      throw Error(Status::invalid_argument, "nonlinear window: grasp " + std::to_string(i) +
                                                " has contact vertices outside the model's mesh (another mesh?)");
     fem::PinchCurveOptions pc;
     pc.partner = g.vertex[1] == g.vertex[0] ? -1 : g.vertex[1];

@@ -48,10 +48,10 @@ json::Json pinch_width_warnings(const fem::StiffnessMap& map, const gripper::Gri
 
 // The plan's provenance: inputs, options and counts, with the point-contact ranking's inside.
 json::Json provenance(const Mesh& mesh, const gripper::Gripper& gripper, const plugin::ContactModel& contact,
-                      const std::string& contact_config, const tw_plan_options& o, double step, const PlanStats& stats,
+                      const std::string& contact_config, const PlanOptions& o, double step, const PlanStats& stats,
                       size_t kept, const json::Json& warnings, const std::string& point_contacts) {
   const json::Json config = gripper.config_path.empty() ? json::Json() : json::Json(gripper.config_path);
-  return {{"planner", "gripper"}, {"library_version", tw_version_string()}, {"mesh_hash", mesh.hash},
+  return {{"planner", "gripper"}, {"library_version", TW_LIBRARY_VERSION}, {"mesh_hash", mesh.hash},
           {"gripper", {{"name", gripper.model->name}, {"urdf", gripper.model->source}, {"config", config},
                        {"width_min", gripper.width_min}, {"width_max", gripper.width_max}}},
           {"contact_model", {{"name", contact.library().name()}, {"path", contact.library().path()},
@@ -89,7 +89,7 @@ struct Context {
   const gripper::ObjectCollision& object;
   const plugin::ContactModel& contact;
   const PointIndex& index;
-  const tw_plan_options& o;
+  const PlanOptions& o;
   double step, query_radius;
   Eigen::Vector3d up;
   double ground;  // height of the support plane along up (-inf: none)
@@ -141,9 +141,9 @@ double seat(const Context& c, const std::vector<int32_t>& ids, const Eigen::Vect
 // Contact patch of pad i (pose pad_pose, object points `ids` near its contact) by the contact
 // plugin: the grasp's overlap, pad S_n (patch-weighted normal) and effective normal of that pad.
 void touch(const Context& c, const std::vector<int32_t>& ids, int i, const Pose& pad_pose, const Eigen::Vector3d& axis,
-           tw_grasp& d) {
+           GraspValues& d) {
   const auto& g = c.gripper;
-  const tw_score_options& so = c.o.rank.scores;
+  const score::ScoreOptions& so = c.o.rank.scores;
   std::vector<double> points, normals, areas, weights(ids.size());
   int32_t self = 0;
   for (size_t j = 0; j < ids.size(); ++j) {
@@ -176,13 +176,13 @@ void touch(const Context& c, const std::vector<int32_t>& ids, int i, const Pose&
   for (int a = 0; a < 3; ++a) d.normal[3 * i + a] = result.normal[a];
 }
 
-PairResult evaluate(const Context& c, const tw_grasp& candidate) {
+PairResult evaluate(const Context& c, const GraspValues& candidate) {
   PairResult out;
   const auto& g = c.gripper;
   // Flat pads close along the surface normals: where they oppose and the partner vertex sits
   // obliquely across within a few millimetres (a thin wall pinched from both sides), the axis is
   // their mean and contact 2 the point of the partner's side on the line through contact 1.
-  tw_grasp pair = candidate;
+  GraspValues pair = candidate;
   const Eigen::Vector3d y(pair.contact + 3), n1(pair.normal), n2(pair.normal + 3);
   const Eigen::Vector3d x1(pair.contact);
   Eigen::Vector3d axis(pair.axis);
@@ -265,7 +265,7 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
 
     // Contact patches of both pads; S_n from the patch-weighted normal and the overlap.
     Grasp grasp;
-    tw_grasp& d = grasp.data;
+    GraspValues& d = grasp.data;
     d = pair;
     d.width = closed_width;
     for (int a = 0; a < 3; ++a) d.centre[a] = frame.translation()[a];
@@ -278,6 +278,7 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
     d.force_max = window.max;
     d.feasible = std::isfinite(window.min) && window.min <= window.max;
     write_matrix(root, d.pose);
+    write_matrix(frame, d.grasp_frame);
     d.joint_count = static_cast<int32_t>(closed.values.size());
     for (size_t j = 0; j < closed.values.size(); ++j) {
       grasp.joint_names.push_back(g.model->joints[j].name);
@@ -291,13 +292,13 @@ PairResult evaluate(const Context& c, const tw_grasp& candidate) {
 }  // namespace
 
 GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, const gripper::GripperCollision& collision,
-              const tw_plan_options& o, tw_progress_fn progress, void* user, PlanStats* stats_out) {
-  if (!map.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "tw_plan: the stiffness map has no mesh");
+              const PlanOptions& o, ProgressFn progress, void* user, PlanStats* stats_out) {
+  if (!map.mesh) throw Error(Status::invalid_argument, "tw_plan: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   report_progress(progress, user, 0.0, "pairs");
 
   // Every pair of the map within the gripper's range, scored as point contacts.
-  tw_rank_options rank = o.rank;
+  RankOptions rank = o.rank;
   rank.top = 0;
   rank.nms_distance = 0;
   rank.feasible_only = 0;
@@ -307,7 +308,7 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   const double s_n_max = std::min(1.0, o.rank.scores.w_n);
   std::vector<std::pair<double, size_t>> order;
   for (size_t i = 0; i < pairs.grasps.size(); ++i) {
-    const tw_grasp& p = pairs.grasps[i].data;
+    const GraspValues& p = pairs.grasps[i].data;
     if (p.width < gripper.width_min || p.width > gripper.width_max) continue;
     order.emplace_back(p.S_d * p.S_c * p.S_h * s_n_max * s_n_max, i);
   }
@@ -316,8 +317,8 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
 
   // The contact model: the named plugin, point_tip for faces without area, flat_pad otherwise.
   const bool point_faces = !(gripper.pads[0].width * gripper.pads[0].height > 0);
-  const std::string contact_name = o.contact && *o.contact ? o.contact : point_faces ? "point_tip" : "flat_pad";
-  const std::string contact_config = o.contact_config ? o.contact_config : "";
+  const std::string contact_name = !o.contact.empty() ? o.contact : point_faces ? "point_tip" : "flat_pad";
+  const std::string& contact_config = o.contact_config;
   const plugin::ContactModel contact(plugin::find(contact_name), contact_config);
 
   const PointIndex index(mesh.vertices);
@@ -335,7 +336,7 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   stats.pairs = order.size();
   std::vector<Grasp> evaluated;
   std::vector<size_t> kept;
-  std::vector<const tw_grasp*> sorted;
+  std::vector<const GraspValues*> sorted;
   const size_t batch = 64;
   for (size_t begin = 0; begin < order.size(); begin += batch) {
     const size_t end = std::min(order.size(), begin + batch);

@@ -29,11 +29,11 @@ void put3(double* out, const Eigen::Vector3d& v) {
   out[2] = v.z();
 }
 
-json::Json score_options_json(const tw_score_options& o) {
+json::Json score_options_json(const score::ScoreOptions& o) {
   return {{"force", o.force}, {"w_d", o.w_d}, {"w_n", o.w_n}, {"w_c", o.w_c}, {"w_h", o.w_h},
           {"delta_max", o.delta_max}, {"radius", o.radius}, {"up", {o.up[0], o.up[1], o.up[2]}},
           {"curvature_unit", o.curvature_unit},
-          {"neighbourhood", o.neighbourhood == TW_NEIGHBOURHOOD_BALL ? "ball" : "patch"}};
+          {"neighbourhood", o.neighbourhood == score::kNeighbourhoodBall ? "ball" : "patch"}};
 }
 
 }  // namespace
@@ -51,7 +51,7 @@ void write_pose(const Eigen::Vector3d& x_axis, const Eigen::Vector3d& z_axis, co
   pose[15] = 1.0;
 }
 
-std::vector<size_t> suppress_non_maxima(const std::vector<const tw_grasp*>& sorted, double distance,
+std::vector<size_t> suppress_non_maxima(const std::vector<const GraspValues*>& sorted, double distance,
                                         double angle_deg, int32_t top) {
   std::vector<size_t> kept;
   const double cos_angle = std::cos(angle_deg * M_PI / 180.0);
@@ -72,7 +72,7 @@ std::vector<size_t> suppress_non_maxima(const std::vector<const tw_grasp*>& sort
 }
 
 ForceWindow force_window(const Eigen::Vector3d& axis, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2,
-                         double deformation, const tw_rank_options& o) {
+                         double deformation, const RankOptions& o) {
   ForceWindow window;
   // Finger 1 pushes along +axis against inward normal -n1; finger 2 along -axis against -n2.
   double capacity = 0;  // friction force per newton of grip left to carry the weight
@@ -103,14 +103,14 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
   return z.dot(r) > 0 ? Eigen::Vector3d(-z) : z;
 }
 
-GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options& o) {
-  if (!map.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "tw_rank_point_contacts: the stiffness map has no mesh");
+GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& o) {
+  if (!map.mesh) throw Error(Status::invalid_argument, "tw_rank_point_contacts: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   const int32_t nv = mesh.vertex_count();
   if (map.partner.size() != size_t(nv) || map.displacement.size() != 3 * size_t(nv))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "tw_rank_point_contacts: the stiffness map's partner/displacement arrays "
+    throw Error(Status::invalid_argument, "tw_rank_point_contacts: the stiffness map's partner/displacement arrays "
                                          "do not match its mesh of " + std::to_string(nv) + " vertices");
-  const tw_score_options& so = o.scores;
+  const score::ScoreOptions& so = o.scores;
   const score::SurfaceFeatures features = score::surface_features(mesh, so);
   const Eigen::Vector3d up = Eigen::Vector3d(so.up[0], so.up[1], so.up[2]).stableNormalized();
   double h_min, h_max;
@@ -134,14 +134,14 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
 
   // One slot per vertex x that owns its pair (x, y(x)); the owner is the smaller id when the
   // partner relation is mutual.
-  std::vector<tw_grasp> slots(nv);
+  std::vector<GraspValues> slots(nv);
   std::vector<char> made(nv, 0);
   parallel_blocks(nv, so.threads, int32_t(256), [&](int32_t begin, int32_t end) {
     for (int32_t x = begin; x < end; ++x) {
       const int32_t y = map.partner[x];
       if (y < 0 || y >= nv || y == x) continue;
       if (map.partner[y] == x && y < x) continue;
-      if (have_flags && ((map.flags[x] | map.flags[y]) & (TW_MAP_CLAMPED | TW_MAP_INNER))) continue;
+      if (have_flags && ((map.flags[x] | map.flags[y]) & (fem::kMapClamped | fem::kMapInner))) continue;
       const Eigen::Vector3d px = mesh.vertices.row(x).transpose(), py = mesh.vertices.row(y).transpose();
       const double width = (py - px).norm();
       if (!(width > 0) || width > o.max_width) continue;
@@ -151,8 +151,7 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
       if (!std::isfinite(deformation)) continue;
       const Eigen::Vector3d axis = (py - px) / width, centre = 0.5 * (px + py);
       const Eigen::Vector3d nx = mesh.normals.row(x).transpose(), ny = mesh.normals.row(y).transpose();
-      tw_grasp& g = slots[x];
-      g.struct_size = sizeof(tw_grasp);
+      GraspValues& g = slots[x];
       g.width = width;
       put3(g.contact, px);
       put3(g.contact + 3, py);
@@ -181,19 +180,20 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
       g.vertex[1] = y;
       g.joint_count = 0;
       write_pose(axis, point_contact_approach(centre, axis, up, centroid, 0.05 * max_radius), centre, g.pose);
+      std::copy(g.pose, g.pose + 16, g.grasp_frame);  // ideal tips: the root is the grasp frame
       made[x] = 1;
     }
   });
 
   size_t candidates = 0, feasible = 0;
-  std::vector<const tw_grasp*> sorted;
+  std::vector<const GraspValues*> sorted;
   for (int32_t x = 0; x < nv; ++x) {
     if (!made[x]) continue;
     ++candidates;
     feasible += slots[x].feasible;
     if (!o.feasible_only || slots[x].feasible) sorted.push_back(&slots[x]);
   }
-  std::sort(sorted.begin(), sorted.end(), [](const tw_grasp* a, const tw_grasp* b) {
+  std::sort(sorted.begin(), sorted.end(), [](const GraspValues* a, const GraspValues* b) {
     return a->S_G != b->S_G ? a->S_G > b->S_G : a->vertex[0] < b->vertex[0];
   });
   const std::vector<size_t> kept = suppress_non_maxima(sorted, o.nms_distance, o.nms_angle_deg, o.top);
@@ -204,7 +204,7 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options
   const json::Json map_provenance =
       map.provenance_json.empty() ? json::Json() : json::parse(map.provenance_json, "stiffness map provenance");
   set.provenance_json = json::dump(
-      {{"planner", "point_contacts"}, {"contact_model", "point_tip"}, {"library_version", tw_version_string()},
+      {{"planner", "point_contacts"}, {"contact_model", "point_tip"}, {"library_version", TW_LIBRARY_VERSION},
        {"mesh_hash", mesh.hash}, {"map", map_provenance}, {"scores", score_options_json(so)},
        {"max_width", o.max_width}, {"top", o.top}, {"nms_distance", o.nms_distance},
        {"nms_angle_deg", o.nms_angle_deg}, {"mass", o.mass}, {"friction", o.friction},

@@ -9,6 +9,18 @@
 
 namespace tw::grasp {
 
+// Options of the two-contact ranking with ideal point tips (defaults of tw_rank_options).
+struct RankOptions {
+  score::ScoreOptions scores;  // score weights, grasp force F_G and up axis
+  double max_width = 0.085;    // largest opening |x - y| (m)
+  int32_t top = 20;            // grasps kept after suppression; <= 0 keeps all
+  double nms_distance = 0.02;  // suppression radius of grasp centres (m; 0 = off) ...
+  double nms_angle_deg = 30;   // ... and of closing axes
+  double mass = 0.2;           // object mass incl. contents (kg) for the force window
+  double friction = 0.5;       // Coulomb friction coefficient finger-object
+  int feasible_only = 1;       // 1: drop grasps whose force window is empty
+};
+
 // Grip-force window of a two-contact grasp.
 struct ForceWindow {
   double min = 0;  // N; +inf when a contact lies outside its friction cone
@@ -20,7 +32,7 @@ struct ForceWindow {
 // inward normal; a conservative sum of the friction left over by each contact's tangential push,
 // +inf when some tan t_i > mu), max = F_G delta_max / deformation (linear model).
 ForceWindow force_window(const Eigen::Vector3d& axis, const Eigen::Vector3d& n1, const Eigen::Vector3d& n2,
-                         double deformation, const tw_rank_options& options);
+                         double deformation, const RankOptions& options);
 
 // Approach direction (grasp frame z) for point tips: perpendicular to the closing axis, from
 // outside toward the object's centre line (the up axis through centre_point); horizontal when the
@@ -32,6 +44,6 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
 // Ranks every unordered pair (x, y(x)) of the map with both contacts unclamped and |x - y| <=
 // max_width, best S_G first, suppressed and truncated per options (checked by capi first:
 // capi/option_checks.hpp).
-GraspSet rank_point_contacts(const fem::StiffnessMap& map, const tw_rank_options& options);
+GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& options);
 
 }  // namespace tw::grasp

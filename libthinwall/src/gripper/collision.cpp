@@ -60,7 +60,7 @@ GripperCollision::GripperCollision(const Model& model) {
 ObjectCollision::ObjectCollision(MeshPtr mesh) : mesh_(std::move(mesh)) {
   const auto& v = mesh_->vertices;
   const auto& f = mesh_->faces;
-  if (f.rows() == 0) throw Error(TW_ERR_MESH, "collision: the object mesh " + mesh_->source + " has no faces");
+  if (f.rows() == 0) throw Error(Status::mesh, "collision: the object mesh " + mesh_->source + " has no faces");
   bvh_ = bvh_of(v, f);
   box_ = Eigen::AlignedBox3d(v.colwise().minCoeff().transpose(), v.colwise().maxCoeff().transpose());
   // About 8 faces per bin on average.

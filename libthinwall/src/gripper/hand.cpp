@@ -34,33 +34,33 @@ namespace {
 Json read_config(const std::string& path) {
   if (path.empty()) return Json::object();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(TW_ERR_IO, path + ": cannot open the hand override file");
+  if (!in) throw Error(Status::io, path + ": cannot open the hand override file");
   std::stringstream text;
   text << in.rdbuf();
   const Json config = tw::json::parse(text.str(), path);
   if (!config.is_object())
-    throw Error(TW_ERR_PARSE, path + ": the override file must hold one JSON object");
+    throw Error(Status::parse, path + ": the override file must hold one JSON object");
   static const char* known[] = {"closing_joints", "spread_joints", "spread_max", "approach", "ignore_links", "keep_links"};
   for (const auto& item : config.items())
     if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return item.key() == k; }))
-      throw Error(TW_ERR_PARSE, path + ": unknown key \"" + item.key() + "\" for a hand");
+      throw Error(Status::parse, path + ": unknown key \"" + item.key() + "\" for a hand");
   for (const char* key : {"ignore_links", "keep_links"})
     if (config.contains(key) && !(config[key].is_array() && std::all_of(config[key].begin(), config[key].end(),
                                                                          [](const Json& v) { return v.is_string(); })))
-      throw Error(TW_ERR_PARSE, path + ": " + key + " must list link names");
+      throw Error(Status::parse, path + ": " + key + " must list link names");
   for (const char* key : {"closing_joints", "spread_joints"})
     if (config.contains(key)) {
-      if (!config[key].is_object()) throw Error(TW_ERR_PARSE, path + ": " + key + " must map joint names to rates");
+      if (!config[key].is_object()) throw Error(Status::parse, path + ": " + key + " must map joint names to rates");
       for (const auto& item : config[key].items())
         if (!item.value().is_number() || item.value().get<double>() == 0)
-          throw Error(TW_ERR_PARSE, path + ": " + key + "." + item.key() + " must be a non-zero number");
+          throw Error(Status::parse, path + ": " + key + "." + item.key() + " must be a non-zero number");
     }
   if (config.contains("approach") &&
       !(config["approach"].is_array() && config["approach"].size() == 3 &&
         std::all_of(config["approach"].begin(), config["approach"].end(), [](const Json& v) { return v.is_number(); })))
-    throw Error(TW_ERR_PARSE, path + ": approach must be an array of 3 numbers");
+    throw Error(Status::parse, path + ": approach must be an array of 3 numbers");
   if (config.contains("spread_max") && !(config["spread_max"].is_number() && config["spread_max"].get<double>() >= 0))
-    throw Error(TW_ERR_PARSE, path + ": spread_max must be a number >= 0");
+    throw Error(Status::parse, path + ": spread_max must be a number >= 0");
   return config;
 }
 
@@ -112,7 +112,7 @@ std::vector<Finger> find_fingers(const Model& model, std::vector<bool>& palm) {
         frontier.push_back(c);
       }
       if (movable > 1)
-        throw Error(TW_ERR_PARSE, model.source + ": link " + model.links[joints[j].child].name +
+        throw Error(Status::parse, model.source + ": link " + model.links[joints[j].child].name +
                                       " carries several movable joints: a finger must be a serial chain");
     }
     bool geometry = false;
@@ -146,16 +146,16 @@ HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
   const auto& joints = model.joints;
   auto joint_named = [&](const std::string& name, const char* key) {
     const int j = model.joint_index(name);
-    if (j < 0) throw Error(TW_ERR_PARSE, config_path + ": " + key + " names unknown joint " + name);
+    if (j < 0) throw Error(Status::parse, config_path + ": " + key + " names unknown joint " + name);
     if (joints[j].type == JointType::Fixed || joints[j].mimic >= 0)
-      throw Error(TW_ERR_PARSE, config_path + ": " + key + " names " + name + ", a fixed or mimic joint");
+      throw Error(Status::parse, config_path + ": " + key + " names " + name + ", a fixed or mimic joint");
     return j;
   };
 
   std::vector<bool> palm;
   hand->fingers = find_fingers(model, palm);
   if (hand->fingers.size() < 2)
-    throw Error(TW_ERR_PARSE, model.source + ": " + std::to_string(hand->fingers.size()) +
+    throw Error(Status::parse, model.source + ": " + std::to_string(hand->fingers.size()) +
                                   " finger chains leave the palm; a hand needs at least two");
   hand->open_values.resize(joints.size());
   for (size_t j = 0; j < joints.size(); ++j) hand->open_values[j] = std::clamp(0.0, joints[j].lower, joints[j].upper);
@@ -185,11 +185,11 @@ HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
   }
   if (config.contains("approach")) {
     hand->approach = Eigen::Vector3d(config["approach"][0], config["approach"][1], config["approach"][2]);
-    if (!(hand->approach.norm() > 0)) throw Error(TW_ERR_PARSE, config_path + ": approach must not be zero");
+    if (!(hand->approach.norm() > 0)) throw Error(Status::parse, config_path + ": approach must not be zero");
     hand->approach.normalize();
   } else {
     if (!(tips.norm() > 1e-6))
-      throw Error(TW_ERR_PARSE, model.source + ": cannot derive the approach axis (the fingers do not curl in a common "
+      throw Error(Status::parse, model.source + ": cannot derive the approach axis (the fingers do not curl in a common "
                                                "direction); give \"approach\" in an override file");
     hand->approach = snap_to_axis(tips);
   }
@@ -227,17 +227,17 @@ HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
       }
     }
     if (finger.closing.empty())
-      throw Error(TW_ERR_PARSE, model.source + ": finger " + finger.name + " has no closing joint" +
+      throw Error(Status::parse, model.source + ": finger " + finger.name + " has no closing joint" +
                                     (named ? " in closing_joints of " + config_path : std::string()));
     for (const auto& d : finger.closing) {
       const Joint& j = joints[d.joint];
       const double travel = (d.rate > 0 ? j.upper - hand->open_values[d.joint] : hand->open_values[d.joint] - j.lower) / std::fabs(d.rate);
       if (!std::isfinite(travel))
-        throw Error(TW_ERR_PARSE, model.source + ": closing joint " + j.name + " has no finite limit to close to");
+        throw Error(Status::parse, model.source + ": closing joint " + j.name + " has no finite limit to close to");
       finger.drive_max = std::max(finger.drive_max, travel);
     }
     if (!(finger.drive_max > 0))
-      throw Error(TW_ERR_PARSE, model.source + ": finger " + finger.name + " cannot close: its joints start at their limits");
+      throw Error(Status::parse, model.source + ": finger " + finger.name + " cannot close: its joints start at their limits");
   }
   hand->spread_max = hand->spread.empty() ? 0.0 : INFINITY;
   for (const auto& d : hand->spread) {

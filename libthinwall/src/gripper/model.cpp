@@ -172,14 +172,14 @@ class Loader {
         }
         tried += (tried.empty() ? "" : ", ") + folder;
       }
-      throw Error(TW_ERR_IO, source_ + ": link " + link + ": mesh " + uri + " not found: package " + package +
+      throw Error(Status::io, source_ + ": link " + link + ": mesh " + uri + " not found: package " + package +
                                  " is in none of the package folders (" + (tried.empty() ? "none given" : tried) +
                                  "; set the package path option or ROS_PACKAGE_PATH)");
     }
     fs::path file = fs::path(path).is_absolute() ? fs::path(path) : fs::path(base_) / path;
     std::error_code ec;
     if (!fs::is_regular_file(file, ec))
-      throw Error(TW_ERR_IO, source_ + ": link " + link + ": mesh file " + uri + " not found (looked for " +
+      throw Error(Status::io, source_ + ": link " + link + ": mesh file " + uri + " not found (looked for " +
                                  file.string() + ")");
     return file.string();
   }
@@ -189,7 +189,7 @@ class Loader {
     const double numbers[] = {origin.position.x, origin.position.y, origin.position.z, origin.rotation.x,
                               origin.rotation.y, origin.rotation.z, origin.rotation.w};
     for (double v : numbers)
-      if (!std::isfinite(v)) throw Error(TW_ERR_PARSE, source_ + ": link " + link + ": a geometry origin is not finite");
+      if (!std::isfinite(v)) throw Error(Status::parse, source_ + ": link " + link + ": a geometry origin is not finite");
     out.origin = to_pose(origin);
     auto v = std::make_shared<Vertices>();
     auto f = std::make_shared<Faces>();
@@ -220,7 +220,7 @@ class Loader {
         out.source = resolve(m.filename, link);
         const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
         if (!(scale.minCoeff() > 0) || !scale.allFinite())
-          throw Error(TW_ERR_PARSE, source_ + ": link " + link + ": mesh " + m.filename + " has a non-positive scale");
+          throw Error(Status::parse, source_ + ": link " + link + ": mesh " + m.filename + " has a non-positive scale");
         const std::string key = out.source + "|" + std::to_string(scale.x()) + "," + std::to_string(scale.y()) + "," +
                                 std::to_string(scale.z());
         if (auto hit = meshes_.find(key); hit != meshes_.end()) {
@@ -234,7 +234,7 @@ class Loader {
           throw Error(e.status(), source_ + ": link " + link + ": " + e.what());
         }
         if (f->rows() == 0)
-          throw Error(TW_ERR_MESH, source_ + ": link " + link + ": mesh " + out.source + " has no triangles");
+          throw Error(Status::mesh, source_ + ": link " + link + ": mesh " + out.source + " has no triangles");
         for (Eigen::Index i = 0; i < v->rows(); ++i) v->row(i) = v->row(i).cwiseProduct(scale.transpose());
         out.vertices = v;
         out.faces = f;
@@ -242,10 +242,10 @@ class Loader {
         return out;
       }
       default:
-        throw Error(TW_ERR_PARSE, source_ + ": link " + link + ": unknown geometry type");
+        throw Error(Status::parse, source_ + ": link " + link + ": unknown geometry type");
     }
     if (!(out.size.maxCoeff() > 0) || !out.size.allFinite())
-      throw Error(TW_ERR_PARSE, source_ + ": link " + link + ": " + out.source + " has a non-positive size");
+      throw Error(Status::parse, source_ + ": link " + link + ": " + out.source + " has a non-positive size");
     tessellate(out.shape, out.size, *v, *f);
     out.vertices = v;
     out.faces = f;
@@ -265,7 +265,7 @@ void require_utf8(const std::string& text, const char* what, const std::string& 
     const size_t extra = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2 : (c & 0xf8) == 0xf0 ? 3 : 4;
     bool ok = extra < 4 && i + extra < text.size();
     for (size_t k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
-    if (!ok) throw Error(TW_ERR_PARSE, source + ": " + what + " is not valid UTF-8 (at byte " + std::to_string(i) + ")");
+    if (!ok) throw Error(Status::parse, source + ": " + what + " is not valid UTF-8 (at byte " + std::to_string(i) + ")");
     i += extra + 1;
   }
 }
@@ -276,11 +276,11 @@ void check_joint_numbers(const urdf::Joint& j, const std::string& source) {
   const double values[] = {o.position.x, o.position.y, o.position.z, o.rotation.x, o.rotation.y, o.rotation.z,
                            o.rotation.w, j.axis.x, j.axis.y, j.axis.z};
   for (double v : values)
-    if (!std::isfinite(v)) throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a non-finite origin or axis");
+    if (!std::isfinite(v)) throw Error(Status::parse, source + ": joint " + j.name + " has a non-finite origin or axis");
   if (j.limits && (std::isnan(j.limits->lower) || std::isnan(j.limits->upper)))
-    throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a NaN limit");
+    throw Error(Status::parse, source + ": joint " + j.name + " has a NaN limit");
   if (j.mimic && !(std::isfinite(j.mimic->multiplier) && std::isfinite(j.mimic->offset)))
-    throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a non-finite mimic multiplier or offset");
+    throw Error(Status::parse, source + ": joint " + j.name + " has a non-finite mimic multiplier or offset");
 }
 
 bool ignored_by_default(const std::string& name, const LoadOptions& options) {
@@ -317,8 +317,8 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
   // urdfdom reports some malformed elements (a collision whose numbers do not parse) only in its
   // log and drops them: any error it logs refuses the file.
   if (!parsed || logged_errors)
-    throw Error(TW_ERR_PARSE, source + ": not a valid URDF" + (log.empty() ? std::string() : ": " + log));
-  if (!parsed->getRoot()) throw Error(TW_ERR_PARSE, source + ": URDF has no root link");
+    throw Error(Status::parse, source + ": not a valid URDF" + (log.empty() ? std::string() : ": " + log));
+  if (!parsed->getRoot()) throw Error(Status::parse, source + ": URDF has no root link");
 
   auto model = std::make_shared<Model>();
   model->name = parsed->getName();
@@ -349,7 +349,7 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
       require_utf8(j->name, "a joint name", source);
       check_joint_numbers(*j, source);
       if (auto [earlier, fresh] = reached_by.emplace(j->child_link_name, j->name); !fresh)
-        throw Error(TW_ERR_PARSE, source + ": link " + j->child_link_name + " is reached twice (joint " + j->name +
+        throw Error(Status::parse, source + ": link " + j->child_link_name + " is reached twice (joint " + j->name +
                                       (earlier->second.empty() ? " leads back to the root link"
                                                                : " and joint " + earlier->second) +
                                       "): a kinematic tree gives each link one parent and has no cycle");
@@ -362,10 +362,10 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
         case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
         case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
         default:
-          throw Error(TW_ERR_PARSE, source + ": joint " + j->name + " has a type (floating/planar) a gripper cannot use");
+          throw Error(Status::parse, source + ": joint " + j->name + " has a type (floating/planar) a gripper cannot use");
       }
       if (joint.type != JointType::Fixed) {
-        if (!(joint.axis.norm() > 0)) throw Error(TW_ERR_PARSE, source + ": joint " + j->name + " has a zero axis");
+        if (!(joint.axis.norm() > 0)) throw Error(Status::parse, source + ": joint " + j->name + " has a zero axis");
         joint.axis.normalize();
       }
       if (joint.type == JointType::Continuous) {
@@ -376,7 +376,7 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
         joint.upper = j->limits->upper;
       }
       if (joint.type != JointType::Fixed && !(joint.lower <= joint.upper))
-        throw Error(TW_ERR_PARSE, source + ": joint " + j->name + " has limits lower > upper");
+        throw Error(Status::parse, source + ": joint " + j->name + " has limits lower > upper");
       if (j->mimic) {
         joint.multiplier = j->mimic->multiplier;
         joint.offset = j->mimic->offset;
@@ -385,14 +385,14 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
       // The child link is placed where it enters the queue.
       joint.child = static_cast<int>(queue.size());
       queue.push_back(parsed->getLink(j->child_link_name));
-      if (!queue.back()) throw Error(TW_ERR_PARSE, source + ": joint " + j->name + " names a missing child link");
+      if (!queue.back()) throw Error(Status::parse, source + ": joint " + j->name + " names a missing child link");
       model->joints.push_back(joint);
     }
   }
   if (model->links.size() != parsed->links_.size())
     for (const auto& [name, link] : parsed->links_)
       if (!reached_by.count(name))
-        throw Error(TW_ERR_PARSE, source + ": link " + name + " is not connected to the root link " +
+        throw Error(Status::parse, source + ": link " + name + " is not connected to the root link " +
                                       parsed->getRoot()->name + " (a cycle, or a second tree)");
   for (size_t i = 0; i < model->links.size(); ++i)
     if (queue[i]->parent_joint) model->links[i].parent_joint = model->joint_index(queue[i]->parent_joint->name);
@@ -402,13 +402,13 @@ ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, cons
     const auto& j = parsed->getJoint(joint.name);
     joint.mimic = model->joint_index(j->mimic->joint_name);
     if (joint.mimic < 0)
-      throw Error(TW_ERR_PARSE, source + ": joint " + joint.name + " mimics unknown joint " + j->mimic->joint_name);
+      throw Error(Status::parse, source + ": joint " + joint.name + " mimics unknown joint " + j->mimic->joint_name);
   }
   for (size_t j = 0; j < model->joints.size(); ++j) {
     size_t steps = 0;
     for (int k = static_cast<int>(j); model->joints[k].mimic >= 0; k = model->joints[k].mimic)
       if (++steps > model->joints.size())
-        throw Error(TW_ERR_INVALID_ARGUMENT, source + ": joint " + model->joints[j].name + " is in a mimic cycle");
+        throw Error(Status::invalid_argument, source + ": joint " + model->joints[j].name + " is in a mimic cycle");
   }
   return model;
 }

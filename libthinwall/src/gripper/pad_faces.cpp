@@ -84,7 +84,7 @@ PadFace derive_pad_face(const Model& model, const std::vector<Pose>& poses_close
     for (const auto& t : triangles(model, poses_closed, l))
       if (t.normal.dot(inward) > 0.9) facing.push_back(t);
   if (facing.empty())
-    throw Error(TW_ERR_PARSE, model.source + ": no surface of finger " + std::to_string(finger) +
+    throw Error(Status::parse, model.source + ": no surface of finger " + std::to_string(finger) +
                                   " faces the other finger; give \"pads\" in an override file (docs/grippers.md)");
   const double bin = 5e-4;
   const double top = band_top(facing, inward, bin);

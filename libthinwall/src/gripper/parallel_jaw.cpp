@@ -52,7 +52,7 @@ void Gripper::build_width_table() {
 double Gripper::joint_for_width(double width) const {
   const double tol = 1e-9;
   if (!(width >= width_min - tol && width <= width_max + tol))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "width " + std::to_string(width) + " m is outside the gripper's range [" +
+    throw Error(Status::invalid_argument, "width " + std::to_string(width) + " m is outside the gripper's range [" +
                                              std::to_string(width_min) + ", " + std::to_string(width_max) + "] m");
   width = std::clamp(width, width_min, width_max);
   size_t k = std::upper_bound(table_w_.begin(), table_w_.end(), width) - table_w_.begin();
@@ -90,24 +90,24 @@ using json::Json;
 
 // Three finite numbers from the override file; a direction (not the zero vector) comes back unit.
 Eigen::Vector3d vector3(const Json& v, const std::string& what, const std::string& source, bool direction = false) {
-  if (!v.is_array() || v.size() != 3) throw Error(TW_ERR_PARSE, source + ": " + what + " must be an array of 3 numbers");
+  if (!v.is_array() || v.size() != 3) throw Error(Status::parse, source + ": " + what + " must be an array of 3 numbers");
   Eigen::Vector3d out;
   for (int k = 0; k < 3; ++k) {
-    if (!v[k].is_number()) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold numbers");
+    if (!v[k].is_number()) throw Error(Status::parse, source + ": " + what + " must hold numbers");
     out[k] = v[k].get<double>();
   }
-  if (!out.allFinite()) throw Error(TW_ERR_PARSE, source + ": " + what + " must hold finite numbers");
-  if (direction && !(out.stableNorm() > 1e-12)) throw Error(TW_ERR_PARSE, source + ": " + what + " is the zero vector");
+  if (!out.allFinite()) throw Error(Status::parse, source + ": " + what + " must hold finite numbers");
+  if (direction && !(out.stableNorm() > 1e-12)) throw Error(Status::parse, source + ": " + what + " is the zero vector");
   return direction ? out.stableNormalized() : out;
 }
 
 double number(const Json& v, const std::string& what, const std::string& source) {
-  if (!v.is_number()) throw Error(TW_ERR_PARSE, source + ": " + what + " must be a number");
+  if (!v.is_number()) throw Error(Status::parse, source + ": " + what + " must be a number");
   return v.get<double>();
 }
 
 std::string text(const Json& v, const std::string& what, const std::string& source) {
-  if (!v.is_string()) throw Error(TW_ERR_PARSE, source + ": " + what + " must be a string");
+  if (!v.is_string()) throw Error(Status::parse, source + ": " + what + " must be a string");
   return v.get<std::string>();
 }
 
@@ -141,16 +141,16 @@ Override read_override(const std::string& urdf_path, const std::string& given, L
   o.tag = "override " + o.path;
   if (o.path.empty()) return o;
   o.config = json::parse(read_regular_file(o.path, kMaxTextFileBytes), o.path);
-  if (!o.config.is_object()) throw Error(TW_ERR_PARSE, o.path + ": the override file must hold a JSON object");
+  if (!o.config.is_object()) throw Error(Status::parse, o.path + ": the override file must hold a JSON object");
   static const char* known[] = {"closing_joint", "coupled_joints", "pad_links", "pads", "approach", "ignore_links", "keep_links"};
   for (const auto& item : o.config.items()) {
     const std::string& key = item.key();  // a named reference: clang 14 refuses lambda captures of bindings
     if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return key == k; }))
-      throw Error(TW_ERR_PARSE, o.path + ": unknown key \"" + key + "\"");
+      throw Error(Status::parse, o.path + ": unknown key \"" + key + "\"");
   }
   for (const char* key : {"ignore_links", "keep_links"})
     if (const auto* v = json::find(o.config, key)) {
-      if (!v->is_array()) throw Error(TW_ERR_PARSE, o.path + ": " + key + " must list link names");
+      if (!v->is_array()) throw Error(Status::parse, o.path + ": " + key + " must list link names");
       for (const auto& item : *v)
         (key[0] == 'i' ? load.ignore_links : load.keep_links).push_back(text(item, std::string(key) + "[]", o.path));
     }
@@ -159,7 +159,7 @@ Override read_override(const std::string& urdf_path, const std::string& given, L
 
 int joint_named(const Model& model, const std::string& name, const char* what, const std::string& src) {
   int j = model.joint_index(name);
-  if (j < 0) throw Error(TW_ERR_PARSE, src + ": " + what + " names unknown joint " + name);
+  if (j < 0) throw Error(Status::parse, src + ": " + what + " names unknown joint " + name);
   return j;
 }
 
@@ -191,10 +191,10 @@ std::pair<double, double> choose_closing_joint(Gripper& g, const Override& o) {
   if (const auto* v = json::find(o.config, "closing_joint")) {
     g.closing_joint = joint_named(model, text(*v, "closing_joint", o.path), "closing_joint", o.path);
     if (joints[g.closing_joint].type == JointType::Fixed || joints[g.closing_joint].mimic >= 0)
-      throw Error(TW_ERR_PARSE, o.path + ": closing_joint " + joints[g.closing_joint].name + " is fixed or a mimic joint");
+      throw Error(Status::parse, o.path + ": closing_joint " + joints[g.closing_joint].name + " is fixed or a mimic joint");
     g.derivation.closing = o.tag;
     if (const auto* c = json::find(o.config, "coupled_joints")) {
-      if (!c->is_object()) throw Error(TW_ERR_PARSE, o.path + ": coupled_joints must map joint names to multipliers");
+      if (!c->is_object()) throw Error(Status::parse, o.path + ": coupled_joints must map joint names to multipliers");
       for (const auto& [name, m] : c->items())
         g.couplings.push_back({joint_named(model, name, "coupled_joints", o.path), number(m, "coupled_joints." + name, o.path), 0});
     }
@@ -211,7 +211,7 @@ std::pair<double, double> choose_closing_joint(Gripper& g, const Override& o) {
     } else {
       std::string names;
       for (int j : actuated) names += (names.empty() ? "" : ", ") + joints[j].name;
-      throw Error(TW_ERR_PARSE, model.source + ": cannot derive the closing joint: " + std::to_string(actuated.size()) +
+      throw Error(Status::parse, model.source + ": cannot derive the closing joint: " + std::to_string(actuated.size()) +
                                     " independent joints move finger geometry (" + names +
                                     "); name it as \"closing_joint\" in an override file (docs/grippers.md)");
     }
@@ -219,13 +219,13 @@ std::pair<double, double> choose_closing_joint(Gripper& g, const Override& o) {
   }
   double q_lo = joints[g.closing_joint].lower, q_hi = joints[g.closing_joint].upper;
   for (const auto& c : g.couplings) {
-    if (c.multiplier == 0) throw Error(TW_ERR_PARSE, o.path + ": coupled joint " + joints[c.joint].name + " has multiplier 0");
+    if (c.multiplier == 0) throw Error(Status::parse, o.path + ": coupled joint " + joints[c.joint].name + " has multiplier 0");
     double a = (joints[c.joint].lower - c.offset) / c.multiplier, b = (joints[c.joint].upper - c.offset) / c.multiplier;
     q_lo = std::max(q_lo, std::min(a, b));
     q_hi = std::min(q_hi, std::max(a, b));
   }
   if (!(q_hi > q_lo) || !std::isfinite(q_lo) || !std::isfinite(q_hi))
-    throw Error(TW_ERR_PARSE, model.source + ": closing joint " + joints[g.closing_joint].name +
+    throw Error(Status::parse, model.source + ": closing joint " + joints[g.closing_joint].name +
                                   " has no finite range of motion (check its <limit> and the couplings)");
   return {q_lo, q_hi};
 }
@@ -270,7 +270,7 @@ Fingers find_fingers(const Gripper& g, double q_lo, double q_hi) {
   }
   const std::string& closing_name = model.joints[g.closing_joint].name;
   if (f.moving.size() < 2)
-    throw Error(TW_ERR_PARSE, model.source + ": the closing joint " + closing_name +
+    throw Error(Status::parse, model.source + ": the closing joint " + closing_name +
                                   " moves fewer than two links with geometry: not a two-finger gripper");
   Eigen::Vector3d mean_motion = Eigen::Vector3d::Zero();
   for (const auto& m : f.moving) {
@@ -282,7 +282,7 @@ Fingers find_fingers(const Gripper& g, double q_lo, double q_hi) {
     if (relative.norm() > f.a0.norm()) f.a0 = relative;
   }
   if (!(f.a0.norm() > 1e-9))
-    throw Error(TW_ERR_PARSE, model.source + ": the fingers do not move towards each other when " + closing_name +
+    throw Error(Status::parse, model.source + ": the fingers do not move towards each other when " + closing_name +
                                   " moves; name the closing joint in an override file");
   f.a0 = snap(f.a0);
   Eigen::Index k;
@@ -303,7 +303,7 @@ void choose_approach(Gripper& g, const Override& o, const Fingers& f) {
   }
   g.approach -= g.approach.dot(f.a0) * f.a0;
   if (!(g.approach.norm() > 1e-9))
-    throw Error(TW_ERR_PARSE, g.model->source + ": cannot derive the approach axis (the fingers are not ahead of the palm); "
+    throw Error(Status::parse, g.model->source + ": cannot derive the approach axis (the fingers are not ahead of the palm); "
                                                 "give \"approach\" in an override file");
   g.approach = snap(g.approach);
 }
@@ -312,17 +312,17 @@ void choose_approach(Gripper& g, const Override& o, const Fingers& f) {
 void read_pads(Gripper& g, const Override& o, const Json& pads) {
   const std::string& src = o.path;
   if (!pads.is_array() || pads.size() != 2)
-    throw Error(TW_ERR_PARSE, src + ": pads must list two faces {link, centre, normal, height_axis, width, height}");
+    throw Error(Status::parse, src + ": pads must list two faces {link, centre, normal, height_axis, width, height}");
   for (int s = 0; s < 2; ++s) {
     const auto& p = pads[s];
     PadFace& pad = g.pads[s];
     const auto* link = json::find(p, "link");
-    if (!link) throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] needs \"link\"");
+    if (!link) throw Error(Status::parse, src + ": pads[" + std::to_string(s) + "] needs \"link\"");
     const std::string link_name = text(*link, "pads[].link", src);
     pad.link = g.model->link_index(link_name);
-    if (pad.link < 0) throw Error(TW_ERR_PARSE, src + ": pads names unknown link " + link_name);
+    if (pad.link < 0) throw Error(Status::parse, src + ": pads names unknown link " + link_name);
     for (const char* key : {"centre", "normal", "height_axis", "width", "height"})
-      if (!json::find(p, key)) throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] needs \"" + key + "\"");
+      if (!json::find(p, key)) throw Error(Status::parse, src + ": pads[" + std::to_string(s) + "] needs \"" + key + "\"");
     pad.centre = vector3(p["centre"], "pads[].centre", src);
     pad.normal = vector3(p["normal"], "pads[" + std::to_string(s) + "].normal", src, true);
     const Eigen::Vector3d h = vector3(p["height_axis"], "pads[" + std::to_string(s) + "].height_axis", src, true);
@@ -331,7 +331,7 @@ void read_pads(Gripper& g, const Override& o, const Json& pads) {
     pad.width = number(p["width"], "pads[].width", src);
     pad.height = number(p["height"], "pads[].height", src);
     if (!(pad.width >= 0 && pad.height >= 0 && std::isfinite(pad.width + pad.height) && pad.height_axis.allFinite()))
-      throw Error(TW_ERR_PARSE, src + ": pads[" + std::to_string(s) + "] has a bad size or axis");
+      throw Error(Status::parse, src + ": pads[" + std::to_string(s) + "] has a bad size or axis");
   }
   g.derivation.pads = o.tag;
 }
@@ -341,12 +341,12 @@ void read_pads(Gripper& g, const Override& o, const Json& pads) {
 std::optional<std::array<int, 2>> read_pad_links(const Model& model, const Override& o, const Fingers& f) {
   const auto* v = json::find(o.config, "pad_links");
   if (!v) return std::nullopt;
-  if (!v->is_array() || v->size() != 2) throw Error(TW_ERR_PARSE, o.path + ": pad_links must list two link names");
+  if (!v->is_array() || v->size() != 2) throw Error(Status::parse, o.path + ": pad_links must list two link names");
   std::array<int, 2> forced;
   for (int s = 0; s < 2; ++s) {
     const std::string name = text((*v)[s], "pad_links[]", o.path);
     forced[s] = model.link_index(name);
-    if (forced[s] < 0) throw Error(TW_ERR_PARSE, o.path + ": pad_links names unknown link " + name);
+    if (forced[s] < 0) throw Error(Status::parse, o.path + ": pad_links names unknown link " + name);
   }
   auto side_of = [&](int l) { return (centroid(triangles(model, f.poses_mid, l)) - f.mean_mid).dot(f.a0); };
   if (side_of(forced[0]) > side_of(forced[1])) std::swap(forced[0], forced[1]);
@@ -391,7 +391,7 @@ void set_width_range(Gripper& g, const Fingers& f, double q_lo, double q_hi) {
     std::swap(w_lo, w_hi);
   }
   if (!(w_hi > w_lo + 1e-6) || !(w_hi > 0))
-    throw Error(TW_ERR_PARSE, g.model->source + ": the pad faces do not open when " + closing_name + " moves (width " +
+    throw Error(Status::parse, g.model->source + ": the pad faces do not open when " + closing_name + " moves (width " +
                                   std::to_string(w_lo) + " .. " + std::to_string(w_hi) + " m)");
   if (w_lo < 0) {
     double a = g.q_at_min, b = g.q_at_max;
@@ -409,7 +409,7 @@ void set_width_range(Gripper& g, const Fingers& f, double q_lo, double q_hi) {
   for (int k = 0; k <= 64; ++k) {
     double w = g.width_at(g.q_at_min + (g.q_at_max - g.q_at_min) * k / 64.0);
     if (w < previous - 1e-7)
-      throw Error(TW_ERR_PARSE, g.model->source + ": the opening width is not monotonic in " + closing_name);
+      throw Error(Status::parse, g.model->source + ": the opening width is not monotonic in " + closing_name);
     previous = w;
   }
 }

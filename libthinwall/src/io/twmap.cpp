@@ -67,7 +67,7 @@ class Reader {
   }
   size_t remaining() const { return static_cast<size_t>(end_ - p_); }
   [[noreturn]] void fail(const std::string& problem) const {
-    throw Error(TW_ERR_PARSE, path_ + ": not a valid .twmap file: " + problem);
+    throw Error(Status::parse, path_ + ": not a valid .twmap file: " + problem);
   }
 
  private:
@@ -129,27 +129,27 @@ void validate_arrays(const fem::StiffnessMap& map, const Reader& r) {
   for (int32_t v = 0; v < nv; ++v) {
     const std::string vertex = "vertex " + std::to_string(v) + ": ";
     const int32_t flags = map.flags[v], partner = map.partner[v];
-    const int32_t kind = flags & (TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED);
+    const int32_t kind = flags & (fem::kMapPaired | fem::kMapSingle | fem::kMapClamped);
     const double s = map.stiffness[v];
     if (partner < -1 || partner >= nv) r.fail(vertex + "partner " + std::to_string(partner) + " is out of range");
     if (partner == v) r.fail(vertex + "is its own partner");
-    if (flags & ~(TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED | TW_MAP_INNER | TW_MAP_SOLID))
+    if (flags & ~(fem::kMapPaired | fem::kMapSingle | fem::kMapClamped | fem::kMapInner | fem::kMapSolid))
       r.fail(vertex + "has unknown flags " + std::to_string(flags));
-    if (map.rule[v] < TW_ANTIPODE_NONE || map.rule[v] > TW_ANTIPODE_HORIZONTAL)
+    if (map.rule[v] < kAntipodeNone || map.rule[v] > kAntipodeHorizontal)
       r.fail(vertex + "unknown antipode rule " + std::to_string(map.rule[v]));
-    if ((flags & TW_MAP_SOLID) && !(flags & TW_MAP_INNER)) r.fail(vertex + "is SOLID without INNER");
-    if (flags & TW_MAP_INNER) {  // never a contact: stiffness NaN, no partner, no load case
+    if ((flags & fem::kMapSolid) && !(flags & fem::kMapInner)) r.fail(vertex + "is SOLID without INNER");
+    if (flags & fem::kMapInner) {  // never a contact: stiffness NaN, no partner, no load case
       if (kind || partner != -1 || !std::isnan(s)) r.fail(vertex + "is INNER but has a load case, a partner or a stiffness");
       continue;
     }
-    if (kind != TW_MAP_PAIRED && kind != TW_MAP_SINGLE && kind != TW_MAP_CLAMPED)
+    if (kind != fem::kMapPaired && kind != fem::kMapSingle && kind != fem::kMapClamped)
       r.fail(vertex + "flags " + std::to_string(flags) + " are not exactly one of PAIRED, SINGLE, CLAMPED");
-    if (kind == TW_MAP_CLAMPED) {
+    if (kind == fem::kMapClamped) {
       if (!(std::isinf(s) && s > 0)) r.fail(vertex + "is CLAMPED but its stiffness is " + std::to_string(s) + ", not +inf");
       continue;
     }
     if (!(std::isfinite(s) && s > 0)) r.fail(vertex + "stiffness " + std::to_string(s) + " is not a positive finite number");
-    if (kind == TW_MAP_PAIRED && partner < 0) r.fail(vertex + "is PAIRED without a partner");
+    if (kind == fem::kMapPaired && partner < 0) r.fail(vertex + "is PAIRED without a partner");
     if (!finite(map.displacement, 3 * size_t(v), 3) || !finite(map.partner_displacement, 3 * size_t(v), 3) ||
         !finite(map.compliance, 9 * size_t(v), 9))
       r.fail(vertex + "has a non-finite displacement or compliance");
@@ -175,7 +175,7 @@ fem::StiffnessMapPtr load_twmap(const std::string& path) {
   std::string head(kHeaderBytes, '\0');
   {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(TW_ERR_IO, path + ": cannot open the stiffness map file (" + std::strerror(errno) + ")");
+    if (!in) throw Error(Status::io, path + ": cannot open the stiffness map file (" + std::strerror(errno) + ")");
     in.read(&head[0], kHeaderBytes);
     head.resize(static_cast<size_t>(in.gcount()));
   }
@@ -183,7 +183,7 @@ fem::StiffnessMapPtr load_twmap(const std::string& path) {
     Reader(head.data(), head.size(), path).fail("wrong magic (this is not a thinwall stiffness map)");
   std::error_code ec;
   const uint64_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw Error(TW_ERR_IO, path + ": cannot read the file size (" + ec.message() + ")");
+  if (ec) throw Error(Status::io, path + ": cannot read the file size (" + ec.message() + ")");
   return parse_twmap(read_regular_file(path, size), path);
 }
 
@@ -250,14 +250,13 @@ fem::StiffnessMapPtr parse_twmap(const std::string& bytes, const std::string& pa
   }
   if (!provenance_is_object) r.fail("the provenance is not a JSON object");
 
-  tw_mesh_options options;
-  tw_mesh_options_default(&options);
+  MeshOptions options;
   options.clean = 0;
   options.check_units = 0;
   options.remesh = 0;
   map->mesh = build_mesh(std::move(vertices), std::move(faces), options, path);
   if (map->mesh->hash != hash)
-    throw Error(TW_ERR_MISMATCH, path + ": the mesh stored in the file hashes to " + map->mesh->hash +
+    throw Error(Status::mismatch, path + ": the mesh stored in the file hashes to " + map->mesh->hash +
                                      ", its header names mesh " + hash);
   return map;
 }

@@ -19,7 +19,7 @@
 
 namespace tw::io {
 
-constexpr uint32_t kTwmapVersion = 2;  // 2: TW_MAP_INNER and TW_MAP_SOLID flags, surface provenance (1 still reads)
+constexpr uint32_t kTwmapVersion = 2;  // 2: kMapInner and kMapSolid flags, surface provenance (1 still reads)
 
 // FNV-1a 64-bit hash of bytes, continuing from seed.
 uint64_t fnv1a64(const void* data, size_t bytes, uint64_t seed = 14695981039346656037ull);

@@ -27,17 +27,17 @@ Eigen::Vector3d extent_of(const Vertices& vertices) {
 }
 
 // Refuses a mesh whose largest bounding-box side lies outside [min_extent, max_extent].
-void check_units(const Eigen::Vector3d& extent, const tw_mesh_options& options, const std::string& source) {
+void check_units(const Eigen::Vector3d& extent, const MeshOptions& options, const std::string& source) {
   const double largest = extent.maxCoeff();
   const std::string box = "the bounding box is " + num(extent[0]) + " x " + num(extent[1]) + " x " +
                           num(extent[2]) + " m (scale " + num(options.scale) + ")";
   if (largest > options.max_extent)
-    throw Error(TW_ERR_MESH, source + ": " + box + ": its largest side, " + num(largest) +
+    throw Error(Status::mesh, source + ": " + box + ": its largest side, " + num(largest) +
                                  " m, exceeds max_extent " + num(options.max_extent) +
                                  " m. Is the file in millimetres? Then set the scale option to 0.001 "
                                  "(check_units = 0 skips this check)");
   if (largest < options.min_extent)
-    throw Error(TW_ERR_MESH, source + ": " + box + ": its largest side, " + num(largest) +
+    throw Error(Status::mesh, source + ": " + box + ": its largest side, " + num(largest) +
                                  " m, is below min_extent " + num(options.min_extent) +
                                  " m. Is the object really this small? Check the scale option (e.g. "
                                  "scale 1 for a file already in metres, 1000 for kilometres; "
@@ -45,7 +45,7 @@ void check_units(const Eigen::Vector3d& extent, const tw_mesh_options& options, 
 }
 
 // Fills the topology fields of the report from the finished faces.
-void report_topology(const Faces& faces, int32_t vertex_count, tw_mesh_report& report) {
+void report_topology(const Faces& faces, int32_t vertex_count, MeshReport& report) {
   const Topology t = analyse_topology(faces, vertex_count);
   report.boundary_edges = t.boundary_edges;
   report.boundary_loops = t.boundary_loops;
@@ -67,26 +67,26 @@ double surface_area(const Vertices& vertices, const Faces& faces) {
 // Remeshing to an edge whose expected triangle count would exceed this is refused.
 constexpr double kMaxRemeshFaces = 5e6;
 
-void remesh(Vertices& vertices, Faces& faces, const tw_mesh_options& options, const std::string& source,
-            tw_mesh_report& report) {
+void remesh(Vertices& vertices, Faces& faces, const MeshOptions& options, const std::string& source,
+            MeshReport& report) {
   const double diagonal = extent_of(vertices).norm();
   const double target = options.target_edge > 0 ? options.target_edge : diagonal / 60;
   const double area = surface_area(vertices, faces);
   const double expected = area / (std::sqrt(3.0) / 4 * target * target);
   if (expected > kMaxRemeshFaces)
-    throw Error(TW_ERR_INVALID_ARGUMENT, source + ": target edge " + num(target) + " m would give about " +
+    throw Error(Status::invalid_argument, source + ": target edge " + num(target) + " m would give about " +
                                              num(expected) + " triangles on a surface of " + num(area) +
                                              " m^2 (limit " + num(kMaxRemeshFaces) + "); choose a longer edge");
   remesh_isotropic(vertices, faces, target, options.remesh_iterations, options.feature_angle_deg);
   remove_unreferenced_vertices(vertices, faces);
-  if (faces.rows() == 0) throw Error(TW_ERR_MESH, source + ": remeshing left no faces");
+  if (faces.rows() == 0) throw Error(Status::mesh, source + ": remeshing left no faces");
   report.remeshed = 1;
   report.target_edge = target;
 }
 
 }  // namespace
 
-void check_arrays(const Vertices& vertices, const Faces& faces, const std::string& source, tw_status status) {
+void check_arrays(const Vertices& vertices, const Faces& faces, const std::string& source, Status status) {
   if (vertices.rows() == 0) throw Error(status, source + ": the mesh has no vertices");
   if (faces.rows() == 0) throw Error(status, source + ": the mesh has no faces");
   if (vertices.rows() > std::numeric_limits<int32_t>::max() || faces.rows() > std::numeric_limits<int32_t>::max())
@@ -102,21 +102,20 @@ void check_arrays(const Vertices& vertices, const Faces& faces, const std::strin
                                 ", but vertex indices run from 0 to " + std::to_string(vertices.rows() - 1));
 }
 
-MeshPtr build_mesh(Vertices vertices, Faces faces, const tw_mesh_options& options, const std::string& source) {
-  check_arrays(vertices, faces, source, TW_ERR_MESH);
-  tw_mesh_report report{};
-  report.struct_size = sizeof(tw_mesh_report);
+MeshPtr build_mesh(Vertices vertices, Faces faces, const MeshOptions& options, const std::string& source) {
+  check_arrays(vertices, faces, source, Status::mesh);
+  MeshReport report;
   report.input_vertices = static_cast<int32_t>(vertices.rows());
   report.input_faces = static_cast<int32_t>(faces.rows());
   const double diagonal = extent_of(vertices).norm();
   if (!(diagonal > 0))
-    throw Error(TW_ERR_MESH, source + ": all " + std::to_string(vertices.rows()) + " vertices coincide");
+    throw Error(Status::mesh, source + ": all " + std::to_string(vertices.rows()) + " vertices coincide");
 
   // Every step may leave nothing (all faces degenerate, duplicated, ...): stop at the first
   // that does, naming it, instead of handing an empty mesh to the next one.
   auto require_faces_after = [&](const char* step) {
     if (faces.rows() > 0) return;
-    throw Error(TW_ERR_MESH, source + ": no faces left after " + step + " (" + std::to_string(report.input_faces) +
+    throw Error(Status::mesh, source + ": no faces left after " + step + " (" + std::to_string(report.input_faces) +
                                  " input faces: " + std::to_string(report.degenerate_faces_removed) +
                                  " degenerate and " + std::to_string(report.duplicate_faces_removed) +
                                  " duplicate faces removed)");
@@ -140,7 +139,7 @@ MeshPtr build_mesh(Vertices vertices, Faces faces, const tw_mesh_options& option
     report.components = split_components(faces, false).components;
   }
   if (!(surface_area(vertices, faces) > 0))
-    throw Error(TW_ERR_MESH, source + ": every one of the " + std::to_string(faces.rows()) +
+    throw Error(Status::mesh, source + ": every one of the " + std::to_string(faces.rows()) +
                                  " faces has zero area (collinear or repeated corners)");
 
   const Eigen::Vector3d extent = extent_of(vertices);
@@ -184,8 +183,8 @@ void vertex_normals_and_areas(const Vertices& vertices, const Faces& faces, Vert
   }
 }
 
-tw_triangle_quality triangle_quality(const Vertices& vertices, const Faces& faces) {
-  tw_triangle_quality q{};
+TriangleQuality triangle_quality(const Vertices& vertices, const Faces& faces) {
+  TriangleQuality q{};
   const int64_t nf = faces.rows();
   if (nf == 0) return q;
   constexpr double kDegrees = 180.0 / 3.14159265358979323846;

@@ -36,7 +36,7 @@ std::string lower_extension(const std::string& path) {
 }
 
 [[noreturn]] void parse_error(const std::string& path, const std::string& problem) {
-  throw Error(TW_ERR_PARSE, path + ": " + problem);
+  throw Error(Status::parse, path + ": " + problem);
 }
 
 std::string read_prefix(const std::string& path, size_t bytes) {
@@ -283,13 +283,13 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
   std::vector<int32_t> triangles;
   auto add_mesh = [&](const aiMesh& mesh, const Eigen::Matrix4d& transform) {
     const int64_t base = static_cast<int64_t>(points.size() / 3);
-    if (mesh.mNumVertices > 0 && !mesh.mVertices) throw Error(TW_ERR_PARSE, "a mesh has vertices but no positions");
-    if (mesh.mNumFaces > 0 && !mesh.mFaces) throw Error(TW_ERR_PARSE, "a mesh has faces but no face list");
-    if (base + mesh.mNumVertices > 2147483647ll) throw Error(TW_ERR_MESH, "more than 2^31 vertices");
+    if (mesh.mNumVertices > 0 && !mesh.mVertices) throw Error(Status::parse, "a mesh has vertices but no positions");
+    if (mesh.mNumFaces > 0 && !mesh.mFaces) throw Error(Status::parse, "a mesh has faces but no face list");
+    if (base + mesh.mNumVertices > 2147483647ll) throw Error(Status::mesh, "more than 2^31 vertices");
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D& raw = mesh.mVertices[v];  // mVertices checked non-null by the caller
       if (!std::isfinite(raw.x) || !std::isfinite(raw.y) || !std::isfinite(raw.z))
-        throw Error(TW_ERR_PARSE, "vertex " + std::to_string(base + v) + " has a non-finite coordinate (" +
+        throw Error(Status::parse, "vertex " + std::to_string(base + v) + " has a non-finite coordinate (" +
                                       std::to_string(raw.x) + ", " + std::to_string(raw.y) + ", " + std::to_string(raw.z) + ")");
       const Eigen::Vector4d p = transform * Eigen::Vector4d(mesh.mVertices[v].x, mesh.mVertices[v].y, mesh.mVertices[v].z, 1);
       points.insert(points.end(), {p[0], p[1], p[2]});
@@ -303,7 +303,7 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
       }
       for (unsigned k = 0; k < face.mNumIndices; ++k)
         if (face.mIndices[k] >= mesh.mNumVertices)
-          throw Error(TW_ERR_PARSE, "face " + std::to_string(f) + " uses vertex " + std::to_string(face.mIndices[k]) +
+          throw Error(Status::parse, "face " + std::to_string(f) + " uses vertex " + std::to_string(face.mIndices[k]) +
                                         " of a mesh with " + std::to_string(mesh.mNumVertices));
       // Polygons become triangle fans (as the OFF reader does).
       for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
@@ -322,7 +322,7 @@ void collect_scene(const aiScene& scene, Vertices& vertices, Faces& faces, int64
     const Eigen::Matrix4d transform = parent * local;
     for (unsigned m = 0; m < node.mNumMeshes; ++m)
       if (node.mMeshes && scene.mMeshes && node.mMeshes[m] < scene.mNumMeshes && scene.mMeshes[node.mMeshes[m]]) add_mesh(*scene.mMeshes[node.mMeshes[m]], transform);
-    if (++depth > kMaxNodeDepth) throw Error(TW_ERR_PARSE, "the scene's node tree is deeper than " + std::to_string(kMaxNodeDepth));
+    if (++depth > kMaxNodeDepth) throw Error(Status::parse, "the scene's node tree is deeper than " + std::to_string(kMaxNodeDepth));
     for (unsigned c = 0; c < node.mNumChildren; ++c)
       if (node.mChildren && node.mChildren[c]) visit(*node.mChildren[c], transform);
     --depth;
@@ -429,10 +429,10 @@ void write_text(const Mesh& mesh, std::ostream& out, bool obj) {
 void read_mesh_file(const std::string& path, double scale, Vertices& vertices, Faces& faces) {
   require_regular_file(path);
   if (!std::ifstream(path, std::ios::binary))
-    throw Error(TW_ERR_IO, path + ": cannot open the file (" + std::strerror(errno) + ")");
+    throw Error(Status::io, path + ": cannot open the file (" + std::strerror(errno) + ")");
   std::error_code error;
   const uintmax_t size = fs::file_size(path, error);
-  if (error) throw Error(TW_ERR_IO, path + ": cannot read the file size (" + error.message() + ")");
+  if (error) throw Error(Status::io, path + ": cannot read the file size (" + error.message() + ")");
   if (size == 0) parse_error(path, "the file is empty");
   const std::string ext = lower_extension(path);
   if (ext == ".stl") check_stl(path, size);
@@ -446,14 +446,14 @@ void read_mesh_file(const std::string& path, double scale, Vertices& vertices, F
   } else {
     read_with_assimp(path, vertices, faces);
   }
-  check_arrays(vertices, faces, path, TW_ERR_PARSE);
+  check_arrays(vertices, faces, path, Status::parse);
   vertices *= scale;
 }
 
 void write_mesh_file(const Mesh& mesh, const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext != ".stl" && ext != ".ply" && ext != ".obj" && ext != ".off")
-    throw Error(TW_ERR_INVALID_ARGUMENT,
+    throw Error(Status::invalid_argument,
                 path + ": cannot write format '" + ext + "' (the extension must be .stl, .ply, .obj or .off)");
   require_output_target(path);
   std::ostringstream out(std::ios::binary);

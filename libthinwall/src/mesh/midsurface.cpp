@@ -131,12 +131,12 @@ void outer_layer(const Mesh& mesh, const WallAnalysis& walls, Vertices& vertices
 MidSurface build_midsurface(const Mesh& mesh, const WallAnalysis& walls, const MidSurfaceSettings& settings) {
   const int32_t nv = mesh.vertex_count();
   if (walls.wall_class.size() != std::size_t(nv))
-    throw Error(TW_ERR_INTERNAL, "mid-surface: the wall analysis belongs to another mesh");
+    throw Error(Status::internal, "mid-surface: the wall analysis belongs to another mesh");
   if (!walls.solid_walled)
-    throw Error(TW_ERR_MESH, "mid-surface of " + mesh.source + ": the mesh has no solid wall to build from (" +
+    throw Error(Status::mesh, "mid-surface of " + mesh.source + ": the mesh has no solid wall to build from (" +
                                  walls.summary + ")");
   if (!(std::isfinite(settings.target_edge) && settings.target_edge >= 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "mid-surface: target_edge must be >= 0 metres (0 = the mesh's mean edge)");
+    throw Error(Status::invalid_argument, "mid-surface: target_edge must be >= 0 metres (0 = the mesh's mean edge)");
   MidSurface out;
   out.wall_class = walls.wall_class;
   Vertices layer_vertices;
@@ -144,7 +144,7 @@ MidSurface build_midsurface(const Mesh& mesh, const WallAnalysis& walls, const M
   std::vector<double> layer_thickness;
   outer_layer(mesh, walls, layer_vertices, layer_faces, layer_thickness, out.wall_class);
   if (layer_faces.rows() < 4)
-    throw Error(TW_ERR_MESH, "mid-surface of " + mesh.source + ": the outer face has no connected piece to build from (" +
+    throw Error(Status::mesh, "mid-surface of " + mesh.source + ": the outer face has no connected piece to build from (" +
                                  walls.summary + ")");
 
   // Remesh a copy for the finite elements; the layer itself carries the measured wall.

@@ -28,7 +28,7 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<do
 // Throws unless radius is a positive finite length.
 void check_radius(double radius) {
   if (!(std::isfinite(radius) && radius > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "neighbours: radius must be a positive finite length in metres, got " +
+    throw Error(Status::invalid_argument, "neighbours: radius must be a positive finite length in metres, got " +
                                              std::to_string(radius));
 }
 
@@ -39,7 +39,7 @@ struct PointIndex::Impl {
   Tree tree;
   explicit Impl(const Vertices& points)
       : cloud{points}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
-    if (!cloud.points.allFinite()) throw Error(TW_ERR_MESH, "neighbours: a point has non-finite coordinates");
+    if (!cloud.points.allFinite()) throw Error(Status::mesh, "neighbours: a point has non-finite coordinates");
     if (cloud.points.rows() > 0) tree.buildIndex();
   }
 };

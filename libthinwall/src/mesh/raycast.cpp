@@ -36,7 +36,7 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.vertices.rows())
     s.origin = 0.5 * (mesh.vertices.colwise().maxCoeff() + mesh.vertices.colwise().minCoeff()).transpose();
   s.device = rtcNewDevice(nullptr);
-  if (!s.device) throw Error(TW_ERR_INTERNAL, "ray casts: Embree could not create a device (error " +
+  if (!s.device) throw Error(Status::internal, "ray casts: Embree could not create a device (error " +
                                                   std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   s.scene = rtcNewScene(s.device);
   // Robust (watertight) traversal: a ray through a vertex or along an edge of the mesh, as on
@@ -49,7 +49,7 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
       geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), std::size_t(mesh.faces.rows())));
   if (!points || !triangles) {
     rtcReleaseGeometry(geometry);
-    throw Error(TW_ERR_OUT_OF_MEMORY, "ray casts: Embree could not allocate the geometry buffers");
+    throw Error(Status::out_of_memory, "ray casts: Embree could not allocate the geometry buffers");
   }
   for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i)
     for (int k = 0; k < 3; ++k) points[3 * i + k] = float(mesh.vertices(i, k) - s.origin[k]);
@@ -61,7 +61,7 @@ RayScene::RayScene(const Mesh& mesh) : impl_(std::make_unique<Impl>()) {
   rtcCommitScene(s.scene);
   const RTCError error = rtcGetDeviceError(s.device);
   if (error != RTC_ERROR_NONE)
-    throw Error(TW_ERR_INTERNAL, "ray casts: Embree failed to build the scene (error " + std::to_string(int(error)) + ")");
+    throw Error(Status::internal, "ray casts: Embree failed to build the scene (error " + std::to_string(int(error)) + ")");
 }
 
 RayScene::~RayScene() = default;
@@ -120,21 +120,21 @@ struct Settings {
 };
 
 // Checks the options and resolves min_distance = 0 to its default.
-Settings settings_of(const Mesh& mesh, const tw_antipode_options& options) {
-  if (options.pinch != TW_PINCH_NORMAL && options.pinch != TW_PINCH_HORIZONTAL && options.pinch != TW_PINCH_AUTO)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: pinch must be TW_PINCH_NORMAL (0), TW_PINCH_HORIZONTAL (1) or "
+Settings settings_of(const Mesh& mesh, const AntipodeOptions& options) {
+  if (options.pinch != kPinchNormal && options.pinch != kPinchHorizontal && options.pinch != kPinchAuto)
+    throw Error(Status::invalid_argument, "antipodes: pinch must be TW_PINCH_NORMAL (0), TW_PINCH_HORIZONTAL (1) or "
                                          "TW_PINCH_AUTO (2), got " + std::to_string(options.pinch));
   const Eigen::Vector3d up(options.up[0], options.up[1], options.up[2]);
   if (!up.allFinite() || up.norm() < 1e-12)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: the up axis must be a finite non-zero vector");
+    throw Error(Status::invalid_argument, "antipodes: the up axis must be a finite non-zero vector");
   if (!(std::isfinite(options.min_distance) && options.min_distance >= 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: min_distance must be >= 0 metres, got " +
+    throw Error(Status::invalid_argument, "antipodes: min_distance must be >= 0 metres, got " +
                                              std::to_string(options.min_distance));
   if (!(std::isfinite(options.max_angle_deg) && options.max_angle_deg > 0 && options.max_angle_deg <= 180))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: max_angle_deg must lie in (0, 180], got " +
+    throw Error(Status::invalid_argument, "antipodes: max_angle_deg must lie in (0, 180], got " +
                                              std::to_string(options.max_angle_deg));
   if (!(options.max_pinch_width > 0))  // NaN fails too; +inf is no limit
-    throw Error(TW_ERR_INVALID_ARGUMENT, "antipodes: max_pinch_width must be > 0 metres (INFINITY for no limit), got " +
+    throw Error(Status::invalid_argument, "antipodes: max_pinch_width must be > 0 metres (INFINITY for no limit), got " +
                                              std::to_string(options.max_pinch_width));
   const double diagonal =
       mesh.vertices.rows() ? (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm() : 0.0;
@@ -226,16 +226,16 @@ Vertices ray_starts(const Mesh& mesh) {
 
 }  // namespace
 
-void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int32_t* partner, double* hit_point,
+void compute_antipodes(const Mesh& mesh, const AntipodeOptions& options, int32_t* partner, double* hit_point,
                        double* distance, int32_t* rule, int threads, const std::vector<char>* target) {
   const Settings s = settings_of(mesh, options);
   const Eigen::Index nv = mesh.vertices.rows();
   if (mesh.normals.rows() != nv)
-    throw Error(TW_ERR_INTERNAL, "antipodes: the mesh has " + std::to_string(mesh.normals.rows()) +
+    throw Error(Status::internal, "antipodes: the mesh has " + std::to_string(mesh.normals.rows()) +
                                      " normals for " + std::to_string(nv) + " vertices");
-  if (nv == 0 || mesh.faces.rows() == 0) throw Error(TW_ERR_MESH, "antipodes: the mesh has no faces");
+  if (nv == 0 || mesh.faces.rows() == 0) throw Error(Status::mesh, "antipodes: the mesh has no faces");
   if (target && target->size() != std::size_t(nv))
-    throw Error(TW_ERR_INTERNAL, "antipodes: the target mask does not have one entry per vertex");
+    throw Error(Status::internal, "antipodes: the target mask does not have one entry per vertex");
   const RayScene scene(mesh);
   const Vertices starts = ray_starts(mesh);
 
@@ -243,7 +243,7 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
     const Eigen::Vector3d n = mesh.normals.row(i).transpose();
     const Eigen::Vector3d start = starts.row(i).transpose();
     Antipode found;
-    int32_t how = TW_ANTIPODE_NONE;
+    int32_t how = kAntipodeNone;
     // A rule's partner counts only within max_pinch_width: a wider pinch is no grasp.
     auto try_rule = [&](const Eigen::Vector3d& direction, int32_t rule) {
       Antipode candidate;
@@ -254,13 +254,13 @@ void compute_antipodes(const Mesh& mesh, const tw_antipode_options& options, int
     };
     if (n.allFinite() && n.norm() > 0.5) {
       const Eigen::Vector3d inward = -n.normalized();
-      if (s.pinch != TW_PINCH_HORIZONTAL) try_rule(inward, TW_ANTIPODE_NORMAL);
-      if (how == TW_ANTIPODE_NONE && s.pinch != TW_PINCH_NORMAL) {
+      if (s.pinch != kPinchHorizontal) try_rule(inward, kAntipodeNormal);
+      if (how == kAntipodeNone && s.pinch != kPinchNormal) {
         const Eigen::Vector3d horizontal = inward - inward.dot(s.up) * s.up;
-        if (horizontal.norm() >= kMinHorizontal) try_rule(horizontal.normalized(), TW_ANTIPODE_HORIZONTAL);
+        if (horizontal.norm() >= kMinHorizontal) try_rule(horizontal.normalized(), kAntipodeHorizontal);
       }
     }
-    if (target && !(*target)[std::size_t(i)]) how = TW_ANTIPODE_NONE;
+    if (target && !(*target)[std::size_t(i)]) how = kAntipodeNone;
     if (partner) partner[i] = how ? found.partner : -1;
     if (hit_point)
       for (int k = 0; k < 3; ++k) hit_point[3 * i + k] = how ? found.point[k] : std::nan("");

@@ -56,19 +56,19 @@ constexpr double kMinFeatureLengthInEdges = 3.0;
 void check_input(const Vertices& vertices, const Faces& faces, double target_edge, int iterations,
                  double feature_angle_deg) {
   if (!(std::isfinite(target_edge) && target_edge > 0))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: target_edge must be a positive finite length in metres, got " +
+    throw Error(Status::invalid_argument, "remesh: target_edge must be a positive finite length in metres, got " +
                                              std::to_string(target_edge));
   if (iterations < 1 || iterations > kMaxRemeshIterations)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: iterations must be in 1.." + std::to_string(kMaxRemeshIterations) +
+    throw Error(Status::invalid_argument, "remesh: iterations must be in 1.." + std::to_string(kMaxRemeshIterations) +
                                              ", got " + std::to_string(iterations));
   if (!(std::isfinite(feature_angle_deg) && feature_angle_deg > 0 && feature_angle_deg <= 180))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "remesh: feature_angle_deg must lie in (0, 180], got " +
+    throw Error(Status::invalid_argument, "remesh: feature_angle_deg must lie in (0, 180], got " +
                                              std::to_string(feature_angle_deg));
-  if (faces.rows() == 0) throw Error(TW_ERR_MESH, "remesh: the mesh has no faces");
-  if (!vertices.allFinite()) throw Error(TW_ERR_MESH, "remesh: the mesh has non-finite vertex coordinates");
+  if (faces.rows() == 0) throw Error(Status::mesh, "remesh: the mesh has no faces");
+  if (!vertices.allFinite()) throw Error(Status::mesh, "remesh: the mesh has non-finite vertex coordinates");
   const int32_t nv = static_cast<int32_t>(vertices.rows());
   if (faces.minCoeff() < 0 || faces.maxCoeff() >= nv)
-    throw Error(TW_ERR_MESH, "remesh: a face indexes a vertex outside [0, " + std::to_string(nv) + ")");
+    throw Error(Status::mesh, "remesh: a face indexes a vertex outside [0, " + std::to_string(nv) + ")");
 }
 
 // Builds a Surface_mesh from the arrays, repairing a soup that is not a manifold polygon mesh.
@@ -84,12 +84,12 @@ SurfaceMesh to_surface_mesh(const Vertices& vertices, const Faces& faces) {
 
   // Merges duplicate points, drops polygons with repeated vertices and duplicate polygons.
   PMP::repair_polygon_soup(points, polygons);
-  if (polygons.empty()) throw Error(TW_ERR_MESH, "remesh: no non-degenerate face is left after repairing the polygon soup");
+  if (polygons.empty()) throw Error(Status::mesh, "remesh: no non-degenerate face is left after repairing the polygon soup");
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
     // Duplicates the points at non-manifold vertices/edges and makes the orientation consistent.
     PMP::orient_polygon_soup(points, polygons);
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
-      throw Error(TW_ERR_MESH, "remesh: the faces do not form a manifold surface, even after orient_polygon_soup");
+      throw Error(Status::mesh, "remesh: the faces do not form a manifold surface, even after orient_polygon_soup");
   }
   SurfaceMesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
@@ -165,7 +165,7 @@ void from_surface_mesh(SurfaceMesh& mesh, Vertices& vertices, Faces& faces) {
   for (auto f : mesh.faces()) {
     int k = 0;
     for (VertexIndex v : mesh.vertices_around_face(mesh.halfedge(f))) {
-      if (k == 3) throw Error(TW_ERR_MESH, "remesh: CGAL produced a face that is not a triangle");
+      if (k == 3) throw Error(Status::mesh, "remesh: CGAL produced a face that is not a triangle");
       faces(row, k++) = static_cast<int32_t>(v.idx());
     }
     ++row;
@@ -182,7 +182,7 @@ void remesh_isotropic(Vertices& vertices, Faces& faces, double target_edge, int 
   PMP::remove_degenerate_faces(mesh);
   PMP::remove_isolated_vertices(mesh);  // the feature walk below needs every vertex on a face
   mesh.collect_garbage();
-  if (mesh.number_of_faces() == 0) throw Error(TW_ERR_MESH, "remesh: every face is degenerate (zero area)");
+  if (mesh.number_of_faces() == 0) throw Error(Status::mesh, "remesh: every face is degenerate (zero area)");
 
   auto edge_constrained = mesh.add_property_map<EdgeIndex, bool>("e:tw_constrained", false).first;
   auto vertex_constrained = mesh.add_property_map<VertexIndex, bool>("v:tw_constrained", false).first;
@@ -196,10 +196,10 @@ void remesh_isotropic(Vertices& vertices, Faces& faces, double target_edge, int 
                                  .protect_constraints(false)
                                  .relax_constraints(true));
   } catch (const std::exception& e) {
-    throw Error(TW_ERR_MESH, std::string("remesh: CGAL isotropic remeshing failed: ") + e.what());
+    throw Error(Status::mesh, std::string("remesh: CGAL isotropic remeshing failed: ") + e.what());
   }
   from_surface_mesh(mesh, vertices, faces);
-  if (faces.rows() == 0) throw Error(TW_ERR_MESH, "remesh: remeshing left no faces");
+  if (faces.rows() == 0) throw Error(Status::mesh, "remesh: remeshing left no faces");
 }
 
 }  // namespace tw

@@ -8,7 +8,7 @@ namespace tw {
 constexpr int kMaxRemeshIterations = 100;
 
 // Remeshes in place to edges of about target_edge metres; edges whose dihedral angle exceeds
-// feature_angle_deg and boundary edges are kept as features. Throws tw::Error(TW_ERR_MESH) when
+// feature_angle_deg and boundary edges are kept as features. Throws tw::Error(Status::mesh) when
 // the input cannot be remeshed (names the reason).
 void remesh_isotropic(Vertices& vertices, Faces& faces, double target_edge, int iterations,
                       double feature_angle_deg);

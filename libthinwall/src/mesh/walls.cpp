@@ -44,14 +44,14 @@ constexpr double kUnpairedWarnShare = 0.05;
 
 void check_settings(const WallSettings& s) {
   if (!(std::isfinite(s.max_wall) && s.max_wall > 0 && s.max_wall < 1))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "walls: max_wall must lie in (0, 1) metres, got " + std::to_string(s.max_wall));
+    throw Error(Status::invalid_argument, "walls: max_wall must lie in (0, 1) metres, got " + std::to_string(s.max_wall));
   if (!(std::isfinite(s.max_angle_deg) && s.max_angle_deg > 0 && s.max_angle_deg < 90))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "walls: max_angle_deg must lie in (0, 90), got " +
+    throw Error(Status::invalid_argument, "walls: max_angle_deg must lie in (0, 90), got " +
                                              std::to_string(s.max_angle_deg));
   if (s.escape_rays < 4 || s.escape_rays > 1024)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "walls: escape_rays must lie in 4..1024, got " + std::to_string(s.escape_rays));
+    throw Error(Status::invalid_argument, "walls: escape_rays must lie in 4..1024, got " + std::to_string(s.escape_rays));
   if (!(std::isfinite(s.min_wall_share) && s.min_wall_share >= 0 && s.min_wall_share <= 1))
-    throw Error(TW_ERR_INVALID_ARGUMENT, "walls: min_wall_share must lie in [0, 1], got " +
+    throw Error(Status::invalid_argument, "walls: min_wall_share must lie in [0, 1], got " +
                                              std::to_string(s.min_wall_share));
 }
 
@@ -213,9 +213,9 @@ const char* wall_class_name(int32_t wall_class) {
 WallAnalysis analyse_walls(const Mesh& mesh, const WallSettings& settings) {
   check_settings(settings);
   const int32_t nv = mesh.vertex_count();
-  if (nv == 0 || mesh.face_count() == 0) throw Error(TW_ERR_MESH, "walls: the mesh has no faces");
+  if (nv == 0 || mesh.face_count() == 0) throw Error(Status::mesh, "walls: the mesh has no faces");
   if (mesh.normals.rows() != nv || mesh.areas.size() != nv)
-    throw Error(TW_ERR_INTERNAL, "walls: the mesh's normals or areas do not match its vertices");
+    throw Error(Status::internal, "walls: the mesh's normals or areas do not match its vertices");
   const double diagonal = (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm();
   const double min_hit = kMinHitFraction * settings.max_wall, min_cos = std::cos(settings.max_angle_deg * M_PI / 180);
   const RayScene scene(mesh);

@@ -22,7 +22,7 @@ std::mutex cache_mutex;
 std::map<std::string, std::weak_ptr<const Library>> cache;  // by real path
 
 [[noreturn]] void refuse(const std::string& path, const std::string& why) {
-  throw Error(TW_ERR_PLUGIN, "plugin " + path + ": " + why);
+  throw Error(Status::plugin, "plugin " + path + ": " + why);
 }
 
 // The folder libthinwall itself was loaded from (via dladdr on one of its own functions).
@@ -164,7 +164,7 @@ LibraryPtr find(const std::string& name_or_path) {
   if (!match) {
     std::string searched;
     for (const auto& folder : search_folders()) searched += (searched.empty() ? "" : ", ") + folder;
-    throw Error(TW_ERR_PLUGIN, "no contact plugin named \"" + name_or_path + "\" in " +
+    throw Error(Status::plugin, "no contact plugin named \"" + name_or_path + "\" in " +
                                    (searched.empty() ? std::string("any plugin folder") : searched) +
                                    " (set THINWALL_PLUGIN_PATH or give a path)");
   }
@@ -176,7 +176,7 @@ ContactModel::ContactModel(LibraryPtr library, const std::string& config_json) :
   const int failed = library_->table().create(config_json.c_str(), &state_, message, sizeof message);
   message[sizeof message - 1] = '\0';  // a plugin may fill the buffer without a NUL
   if (failed)
-    throw Error(TW_ERR_PLUGIN, "plugin " + library_->name() + " (" + library_->path() +
+    throw Error(Status::plugin, "plugin " + library_->name() + " (" + library_->path() +
                                    ") refused its configuration " + config_json + ": " +
                                    (*message ? message : "no reason given"));
 }
@@ -191,7 +191,7 @@ void ContactModel::patch(const tw_contact_query& query, tw_contact_result& resul
                                            (result.message[0] ? result.message : "no reason given")
                                      : answer_problem(query, result);
   if (!problem.empty())
-    throw Error(TW_ERR_PLUGIN, "plugin " + library_->name() + " (" + library_->path() + "): " + problem);
+    throw Error(Status::plugin, "plugin " + library_->name() + " (" + library_->path() + "): " + problem);
 }
 
 std::string answer_problem(const tw_contact_query& query, const tw_contact_result& result) {

@@ -7,7 +7,6 @@
 #include <string>
 
 #include <Eigen/Dense>
-#include <tbb/enumerable_thread_specific.h>
 
 #include "base/error.hpp"
 #include "base/parallel.hpp"
@@ -106,20 +105,20 @@ class QuadricFit {
 
 }  // namespace
 
-double deformation_score(double deformation, const tw_score_options& o) {
+double deformation_score(double deformation, const ScoreOptions& o) {
   return clip01(0.5 - 0.5 * std::tanh(o.w_d * (deformation / o.delta_max - 1.0)));
 }
 
 double contact_score(const Eigen::Vector3d& mean_normal, const Eigen::Vector3d& outward, double overlap,
-                     const tw_score_options& o) {
+                     const ScoreOptions& o) {
   return clip01(o.w_n * overlap * outward.dot(mean_normal));
 }
 
-double curvature_score(const Quadric& quadric, const tw_score_options& o) {
+double curvature_score(const Quadric& quadric, const ScoreOptions& o) {
   return quadric.valid ? clip01(1.0 + o.w_c * quadric.k_min) : 1.0;
 }
 
-double height_score(double height, double h_min, double h_max, const tw_score_options& o) {
+double height_score(double height, double h_min, double h_max, const ScoreOptions& o) {
   const double t = h_max > h_min ? (height - h_min) / (h_max - h_min) : 0.5;
   return clip01((1.0 - o.w_h) + o.w_h * t);
 }
@@ -133,10 +132,10 @@ Quadric fit_quadric(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Ve
   return fit.solve(curvature_unit);
 }
 
-SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
+SurfaceFeatures surface_features(const Mesh& mesh, const ScoreOptions& o) {
   const int32_t nv = mesh.vertex_count();
   if (mesh.normals.rows() != nv)
-    throw Error(TW_ERR_MESH, "surface_features: mesh " + mesh.source + " has " + std::to_string(mesh.normals.rows()) +
+    throw Error(Status::mesh, "surface_features: mesh " + mesh.source + " has " + std::to_string(mesh.normals.rows()) +
                                  " normals for " + std::to_string(nv) + " vertices");
   SurfaceFeatures features;
   features.mean_normal.assign(nv, Eigen::Vector3d::Zero());
@@ -147,7 +146,7 @@ SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
   NeighbourTable ball;
   std::vector<int64_t> adjacency_offsets;
   std::vector<int32_t> adjacency;
-  if (o.neighbourhood == TW_NEIGHBOURHOOD_BALL)
+  if (o.neighbourhood == kNeighbourhoodBall)
     ball = radius_neighbours(mesh, d, o.threads);
   else
     vertex_adjacency(mesh, adjacency_offsets, adjacency);
@@ -155,14 +154,14 @@ SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& o) {
   struct Scratch {
     std::vector<int32_t> stamp, ids;
   };
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  PerThread<Scratch> scratch;
   parallel_blocks(nv, o.threads, int32_t(256), [&](int32_t begin, int32_t end) {
     Scratch& s = scratch.local();
     for (int32_t x = begin; x < end; ++x) {
       const Eigen::Vector3d px = mesh.vertices.row(x).transpose();
       const int32_t* ids;
       int32_t count;
-      if (o.neighbourhood == TW_NEIGHBOURHOOD_BALL) {
+      if (o.neighbourhood == kNeighbourhoodBall) {
         ids = ball.ids.data() + ball.offsets[x];
         count = static_cast<int32_t>(ball.offsets[x + 1] - ball.offsets[x]);
       } else {
@@ -213,10 +212,10 @@ void height_range(const Mesh& mesh, const Eigen::Vector3d& up, double& h_min, do
   }
 }
 
-ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, const tw_score_options& o) {
+ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, const ScoreOptions& o) {
   const int32_t nv = mesh.vertex_count();
   if (static_cast<int64_t>(stiffness.size()) != nv)
-    throw Error(TW_ERR_INVALID_ARGUMENT, "score_maps: " + std::to_string(stiffness.size()) +
+    throw Error(Status::invalid_argument, "score_maps: " + std::to_string(stiffness.size()) +
                                              " stiffness values for a mesh of " + std::to_string(nv) + " vertices");
   const SurfaceFeatures features = surface_features(mesh, o);
   const Eigen::Vector3d up = Eigen::Vector3d(o.up[0], o.up[1], o.up[2]).stableNormalized();
@@ -238,8 +237,8 @@ ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness, con
   return maps;
 }
 
-ScoreMaps score_maps(const fem::StiffnessMap& map, const tw_score_options& o) {
-  if (!map.mesh) throw Error(TW_ERR_INVALID_ARGUMENT, "score_maps: the stiffness map has no mesh");
+ScoreMaps score_maps(const fem::StiffnessMap& map, const ScoreOptions& o) {
+  if (!map.mesh) throw Error(Status::invalid_argument, "score_maps: the stiffness map has no mesh");
   return score_maps(*map.mesh, map.stiffness, o);
 }
 

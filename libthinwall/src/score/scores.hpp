@@ -8,9 +8,30 @@
 
 #include "fem/stiffness_map.hpp"
 #include "mesh/mesh.hpp"
-#include "thinwall/thinwall.h"
 
 namespace tw::score {
+
+// Which points form the neighbourhood N_d(x) (values of tw_neighbourhood).
+enum Neighbourhood : int {
+  kNeighbourhoodPatch = 0,  // vertices within d reachable from x through mesh edges inside the ball
+  kNeighbourhoodBall = 1    // every vertex within d (the paper's literal definition)
+};
+
+// Weights and parameters of the paper's grasp score (docs/scores.md); defaults are the paper's
+// (and tw_score_options').
+struct ScoreOptions {
+  double force = 10;            // grasp force F_G (N)
+  double w_d = 5;               // deformation weight (transition sharpness of the tanh)
+  double w_n = 1;               // contact weight
+  double w_c = 5;               // curvature weight (per 1/curvature_unit)
+  double w_h = 0.5;             // height-bias weight
+  double delta_max = 0.005;     // acceptable deformation at F_G (m)
+  double radius = 0.01;         // neighbourhood radius d (m)
+  double up[3] = {0, 0, 1};     // up axis of the height bias (normalised where used)
+  double curvature_unit = 1e-3; // length unit of the fitted quadric's coefficients (m)
+  int neighbourhood = kNeighbourhoodPatch;
+  int threads = 0;              // 0 = all cores
+};
 
 // Least-squares quadric z = p20 u^2 + p11 uv + p02 v^2 + p10 u + p01 v + p00 of a neighbourhood in
 // the frame where n(x) is +z, weighted by the contact kernel 1 - sqrt(|xi - x| / d) (lengths in units of curvature_unit), with the principal values of
@@ -37,14 +58,14 @@ struct ScoreMaps {
 };
 
 // S_d = 1/2 - 1/2 tanh(w_d (deformation / delta_max - 1)), clipped; deformation in metres at F_G.
-double deformation_score(double deformation, const tw_score_options& options);
+double deformation_score(double deformation, const ScoreOptions& options);
 // S_n = w_n overlap (a . mean_normal) for a contact pushed along -a (a: unit outward direction).
 double contact_score(const Eigen::Vector3d& mean_normal, const Eigen::Vector3d& outward,
-                     double overlap, const tw_score_options& options);
+                     double overlap, const ScoreOptions& options);
 // S_c = 1 + w_c k_min, clipped (k_min in 1/curvature_unit; 1 when the fit is not valid).
-double curvature_score(const Quadric& quadric, const tw_score_options& options);
+double curvature_score(const Quadric& quadric, const ScoreOptions& options);
 // S_h = (1 - w_h) + w_h (h - h_min) / (h_max - h_min), clipped (1 - w_h/2 when h_max == h_min).
-double height_score(double height, double h_min, double h_max, const tw_score_options& options);
+double height_score(double height, double h_min, double h_max, const ScoreOptions& options);
 
 // Fits the quadric of points[ids] around x (n: unit outward normal at x) as described for Quadric,
 // by least squares weighted with weights[k] (NULL: unweighted); valid needs 6 weighted points.
@@ -52,15 +73,15 @@ Quadric fit_quadric(const Eigen::Vector3d& x, const Eigen::Vector3d& n, const Ve
                     const int32_t* ids, const double* weights, int32_t count, double curvature_unit);
 
 // Mean normal and quadric of every vertex's N_d(x), on all cores (options.threads).
-SurfaceFeatures surface_features(const Mesh& mesh, const tw_score_options& options);
+SurfaceFeatures surface_features(const Mesh& mesh, const ScoreOptions& options);
 
 // Range of the vertices' heights along the unit up axis.
 void height_range(const Mesh& mesh, const Eigen::Vector3d& up, double& h_min, double& h_max);
 
 // Score maps of a mesh from per-vertex stiffness (N/m; +inf = rigid, NaN = unknown scores 0).
 ScoreMaps score_maps(const Mesh& mesh, const std::vector<double>& stiffness,
-                     const tw_score_options& options);
+                     const ScoreOptions& options);
 // Score maps of a stiffness map.
-ScoreMaps score_maps(const fem::StiffnessMap& map, const tw_score_options& options);
+ScoreMaps score_maps(const fem::StiffnessMap& map, const ScoreOptions& options);
 
 }  // namespace tw::score
