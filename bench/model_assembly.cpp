@@ -8,14 +8,14 @@
 #include "fem/model.hpp"
 #include "mesh/build.hpp"
 
-#include "../tests/c/capped_cylinder.hpp"
+#include "mesh/primitives.hpp"
 
 namespace {
 
 // A closed capped cylinder (radius 0.04 m, height 0.2 m) with about `target` vertices.
 tw::MeshPtr cylinder(int target) {
   const int around = static_cast<int>(std::sqrt(target * 0.04 * 2 * 3.14159265 / 0.2 * 1.0) + 0.5);
-  return tw_test::capped_cylinder(0.04, 0.2, around, target / around, "<capped cylinder>");
+  return tw::capped_cylinder(0.04, 0.2, around, target / around, "<capped cylinder>");
 }
 
 }  // namespace

@@ -90,6 +90,19 @@ static inline int tw_parse_settings(const char* json, tw_setting* settings, int 
   }
 }
 
+/* A plugin's state: a heap copy of the `bytes` bytes of its parsed settings, stored in *state;
+ * 1 with "out of memory" in message when the allocation fails. Freed by free(). */
+static inline int tw_new_state(const void* settings, size_t bytes, void** state, char* message, size_t size) {
+  void* out = malloc(bytes);
+  if (!out) {
+    snprintf(message, size, "out of memory");
+    return 1;
+  }
+  memcpy(out, settings, bytes);
+  *state = out;
+  return 0;
+}
+
 /* Coordinates of object point p in the pad face frame of pose (row-major 4x4). */
 static inline void tw_to_pad_frame(const double pose[16], const double p[3], double out[3]) {
   double d[3] = {p[0] - pose[3], p[1] - pose[7], p[2] - pose[11]};
@@ -161,3 +174,31 @@ static inline double tw_finish_patch(const tw_contact_query* q, tw_contact_resul
 }
 
 #endif /* THINWALL_PLUGINS_PAD_COMMON_H */
+
+/* Finishes a pad's patch from its raw weights (summing to total): with nothing under the face the
+ * contact point alone, then the weights normalised, tw_finish_patch, and the overlap (touching area
+ * projected on the face over the face area, at most 1). Frees the scratch arrays gap and touching;
+ * returns 0, the patch callback's success. */
+static inline int tw_finish_pad_patch(const tw_contact_query* q, tw_contact_result* r, int* touching, double total,
+                                      double* gap) {
+  if (!(total > 0)) {
+    r->weights[q->contact_index] = total = 1;
+    touching[q->contact_index] = 1;
+  }
+  for (int i = 0; i < q->point_count; ++i) r->weights[i] /= total;
+  double overlap = tw_finish_patch(q, r, touching) / (q->pad_width * q->pad_height);
+  r->overlap = overlap < 1 ? overlap : 1;
+  free(gap);
+  free(touching);
+  return 0;
+}
+
+/* The plugin's table (NAME_create, NAME_patch; the state is freed by free()) and its
+ * tw_plugin_entry, which refuses a host of another ABI major version. */
+#define TW_DEFINE_CONTACT_PLUGIN(NAME, DESCRIPTION)                                                  \
+  static const tw_contact_plugin NAME##_plugin = {TW_PLUGIN_ABI_VERSION, sizeof(tw_contact_plugin), \
+                                                  #NAME, DESCRIPTION, NAME##_create, free,          \
+                                                  NAME##_patch};                                      \
+  TW_PLUGIN_EXPORT const tw_contact_plugin* tw_plugin_entry(uint32_t host_abi_version) {            \
+    return TW_PLUGIN_ABI_MAJOR_OF(host_abi_version) == TW_PLUGIN_ABI_MAJOR ? &NAME##_plugin : NULL;   \
+  }

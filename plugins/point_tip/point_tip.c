@@ -10,17 +10,8 @@ static int point_tip_create(const char* config, void** state, char* message, siz
   point_tip_state s = {0.01};
   tw_setting settings[] = {{"radius", &s.radius, 0.0}};
   if (tw_parse_settings(config, settings, 1, message, size)) return 1;
-  point_tip_state* out = (point_tip_state*)malloc(sizeof s);
-  if (!out) {
-    snprintf(message, size, "out of memory");
-    return 1;
-  }
-  *out = s;
-  *state = out;
-  return 0;
+  return tw_new_state(&s, sizeof s, state, message, size);
 }
-
-static void point_tip_destroy(void* state) { free(state); }
 
 static int point_tip_patch(void* state, const tw_contact_query* q, tw_contact_result* r) {
   if (tw_check_query(q, r)) return 1;
@@ -46,11 +37,5 @@ static int point_tip_patch(void* state, const tw_contact_query* q, tw_contact_re
   return 0;
 }
 
-static const tw_contact_plugin point_tip_plugin = {
-    TW_PLUGIN_ABI_VERSION, sizeof(tw_contact_plugin), "point_tip",
-    "ideal point contact of a thin tip (the paper's two-tip gripper): N_d-weighted normal, overlap 1",
-    point_tip_create, point_tip_destroy, point_tip_patch};
-
-TW_PLUGIN_EXPORT const tw_contact_plugin* tw_plugin_entry(uint32_t host_abi_version) {
-  return TW_PLUGIN_ABI_MAJOR_OF(host_abi_version) == TW_PLUGIN_ABI_MAJOR ? &point_tip_plugin : NULL;
-}
+TW_DEFINE_CONTACT_PLUGIN(point_tip,
+                         "ideal point contact of a thin tip (the paper's two-tip gripper): N_d-weighted normal, overlap 1")

@@ -14,17 +14,8 @@ static int soft_pad_create(const char* config, void** state, char* message, size
   soft_pad_state s = {0.005, 2.0e5}; /* a 5 mm silicone layer, E = 0.2 MPa */
   tw_setting settings[] = {{"thickness", &s.thickness, 0.0}, {"modulus", &s.modulus, 0.0}};
   if (tw_parse_settings(config, settings, 2, message, size)) return 1;
-  soft_pad_state* out = (soft_pad_state*)malloc(sizeof s);
-  if (!out) {
-    snprintf(message, size, "out of memory");
-    return 1;
-  }
-  *out = s;
-  *state = out;
-  return 0;
+  return tw_new_state(&s, sizeof s, state, message, size);
 }
-
-static void soft_pad_destroy(void* state) { free(state); }
 
 /* Force the foundation carries at indentation delta (projected areas). */
 static double soft_pad_force(const tw_contact_query* q, const double* gap, const double* projected,
@@ -71,23 +62,8 @@ static int soft_pad_patch(void* state, const tw_contact_query* q, tw_contact_res
     r->weights[i] = touching[i] ? stiffness * (delta - gap[i]) * projected[i] : 0.0;
     total += r->weights[i];
   }
-  if (!(total > 0)) {
-    r->weights[q->contact_index] = total = 1;
-    touching[q->contact_index] = 1;
-  }
-  for (int i = 0; i < q->point_count; ++i) r->weights[i] /= total;
-  double overlap = tw_finish_patch(q, r, touching) / (q->pad_width * q->pad_height);
-  r->overlap = overlap < 1 ? overlap : 1;
-  free(gap);
-  free(touching);
-  return 0;
+  return tw_finish_pad_patch(q, r, touching, total, gap);
 }
 
-static const tw_contact_plugin soft_pad_plugin = {
-    TW_PLUGIN_ABI_VERSION, sizeof(tw_contact_plugin), "soft_pad",
-    "laminar soft pad (Winkler foundation): the patch and its pressure spread with compliance and force",
-    soft_pad_create, soft_pad_destroy, soft_pad_patch};
-
-TW_PLUGIN_EXPORT const tw_contact_plugin* tw_plugin_entry(uint32_t host_abi_version) {
-  return TW_PLUGIN_ABI_MAJOR_OF(host_abi_version) == TW_PLUGIN_ABI_MAJOR ? &soft_pad_plugin : NULL;
-}
+TW_DEFINE_CONTACT_PLUGIN(soft_pad,
+                         "laminar soft pad (Winkler foundation): the patch and its pressure spread with compliance and force")

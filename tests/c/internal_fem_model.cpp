@@ -8,14 +8,14 @@
 
 #include "fem/assembly.hpp"
 #include "fem/model.hpp"
-#include "capped_cylinder.hpp"
+#include "mesh/primitives.hpp"
 #include "mesh/build.hpp"
 
 namespace {
 
 // A closed capped cylinder (radius 0.03 m, height 0.08 m) as a cleaned tw::Mesh.
 tw::MeshPtr small_bottle(int around = 12, int rings = 6) {
-  return tw_test::capped_cylinder(0.03, 0.08, around, rings, "<small bottle>");
+  return tw::capped_cylinder(0.03, 0.08, around, rings, "<small bottle>");
 }
 
 Eigen::MatrixXd dense(const tw::fem::LowerCsc& k) {

@@ -6,30 +6,16 @@
 #include <gtest/gtest.h>
 
 #include "gripper/collision.hpp"
+#include "mesh/primitives.hpp"
 
 namespace {
 
 // A closed lat-long sphere of radius r (rings x sectors), outward faces.
 tw::MeshPtr sphere(double r, int rings, int sectors) {
   auto mesh = std::make_shared<tw::Mesh>();
-  std::vector<Eigen::Vector3d> v = {{0, 0, -r}};
-  for (int i = 1; i < rings; ++i)
-    for (int j = 0; j < sectors; ++j) {
-      const double t = M_PI * i / rings - M_PI / 2, p = 2 * M_PI * j / sectors;
-      v.emplace_back(r * std::cos(t) * std::cos(p), r * std::cos(t) * std::sin(p), r * std::sin(t));
-    }
-  v.emplace_back(0, 0, r);
+  std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> f;
-  auto at = [&](int i, int j) { return 1 + (i - 1) * sectors + (j % sectors); };
-  const int top = static_cast<int>(v.size()) - 1;
-  for (int j = 0; j < sectors; ++j) {
-    f.emplace_back(0, at(1, j + 1), at(1, j));
-    f.emplace_back(top, at(rings - 1, j), at(rings - 1, j + 1));
-    for (int i = 1; i < rings - 1; ++i) {
-      f.emplace_back(at(i, j), at(i, j + 1), at(i + 1, j + 1));
-      f.emplace_back(at(i, j), at(i + 1, j + 1), at(i + 1, j));
-    }
-  }
+  tw::append_sphere(r, rings, sectors, v, f);
   mesh->vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
   for (size_t i = 0; i < v.size(); ++i) mesh->vertices.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
   mesh->faces.resize(static_cast<Eigen::Index>(f.size()), 3);

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "capped_cylinder.hpp"
+#include "mesh/primitives.hpp"
 #include "fem/model.hpp"
 #include "fem/stiffness_map.hpp"
 #include "grasp/closing.hpp"
@@ -38,7 +38,7 @@ struct Cylinder {
 const Cylinder& cylinder() {
   static const Cylinder c = [] {
     Cylinder out;
-    out.mesh = tw_test::capped_cylinder(0.03, 0.1, 48, 16, "cylinder");
+    out.mesh = tw::capped_cylinder(0.03, 0.1, 48, 16, "cylinder");
     tw::fem::ModelOptions o;
     out.model = tw::fem::build_model(out.mesh, o, nullptr, nullptr);
     tw::fem::StiffnessOptions so;

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "capped_cylinder.hpp"
+#include "mesh/primitives.hpp"
 #include "thinwall/thinwall.h"
 
 namespace {
@@ -130,7 +130,7 @@ TEST(MeshWalls, MidSurfaceModelFlagsTheInnerFace) {
 }
 
 TEST(MeshWalls, SingleSurfaceAndBadArgumentsAreNamed) {
-  const tw::MeshPtr cylinder = tw_test::capped_cylinder(0.03, 0.1, 32, 16, "<cylinder>");
+  const tw::MeshPtr cylinder = tw::capped_cylinder(0.03, 0.1, 32, 16, "<cylinder>");
   tw_mesh mesh = create(cylinder->vertices, cylinder->faces);
   tw_wall_report report;
   report.struct_size = sizeof report;

@@ -11,7 +11,6 @@
 #include <functional>
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -39,11 +38,6 @@ void parallel_blocks(Index n, int threads, Index grain, Body&& body) {
                       [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); });
   });
 }
-
-// Scratch space of one worker thread inside parallel_for / parallel_blocks: local() is the calling
-// thread's own T, made on first use (so a loop body never shares or locks its buffers).
-template <class T>
-using PerThread = tbb::enumerable_thread_specific<T>;
 
 // Sets the number of OpenBLAS threads to resolve_threads(threads) for the scope's lifetime
 // (1 inside regions that run their own threads, so the two levels do not oversubscribe).

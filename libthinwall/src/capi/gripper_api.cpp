@@ -46,14 +46,9 @@ TW_API void tw_gripper_options_default(tw_gripper_options* o) {
 TW_API tw_status tw_gripper_load(const char* urdf_path, const tw_gripper_options* options, tw_gripper* out) {
   return guard([&] {
     require(urdf_path, "tw_gripper_load", "urdf_path");
-    require(out, "tw_gripper_load", "out");
-    *out = nullptr;
-    const auto o = read_options(options, tw_gripper_options_default, "tw_gripper_load");
-    gripper::GripperOptions go;
-    if (o.config_path) go.config_path = o.config_path;
-    go.load = load_options(o);
+    tw::capi::reset_out(out, "tw_gripper_load");
     auto handle = std::make_unique<tw_gripper_s>();
-    handle->gripper = gripper::load_gripper(urdf_path, go);
+    handle->gripper = gripper::load_gripper(urdf_path, gripper_options(options, "tw_gripper_load"));
     handle->collision = std::make_shared<gripper::GripperCollision>(*handle->gripper->model);
     const auto& d = handle->gripper->derivation;
     const std::string& config = handle->gripper->config_path;

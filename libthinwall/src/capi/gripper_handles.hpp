@@ -35,6 +35,16 @@ inline gripper::LoadOptions load_options(const tw_gripper_options& o) {
   return load;
 }
 
+// The caller's tw_gripper_options (NULL: the defaults) as the gripper room's options; function
+// names the C call in errors. tw_gripper_load and tw_hand_load share it.
+inline gripper::GripperOptions gripper_options(const tw_gripper_options* options, const char* function) {
+  const tw_gripper_options o = read_options(options, tw_gripper_options_default, function);
+  gripper::GripperOptions out;
+  if (o.config_path) out.config_path = o.config_path;
+  out.load = load_options(o);
+  return out;
+}
+
 // A row-major 4x4 rigid transform from a caller's array; function names the C call in errors.
 inline gripper::Pose read_pose(const double* in, const char* function) {
   require(in, function, "pose");

@@ -52,6 +52,13 @@ inline void require(const void* pointer, const char* function, const char* argum
     throw Error(tw::Status::invalid_argument, std::string(function) + ": " + argument + " is NULL");
 }
 
+// Refuses a NULL out pointer (naming the function) and clears *out: a failed call leaves NULL.
+template <class T>
+void reset_out(T** out, const char* function) {
+  require(out, function, "out");
+  *out = nullptr;
+}
+
 // Throws TW_ERR_INVALID_ARGUMENT unless value is finite (and positive when asked).
 inline void require_finite(double value, const char* function, const char* argument, bool positive = false) {
   if (!std::isfinite(value) || (positive && !(value > 0)))
@@ -96,6 +103,17 @@ tw_status view(const char* function, Handle handle, const char* handle_name, Out
     require(handle, function, handle_name);
     require(out, function, out_name);
     *out = get(*handle);
+  });
+}
+
+// A C accessor that hands out a view of a handle's array: refuses a NULL out (naming it; *out is
+// NULL on every failure), then stores get(of(handle, function)) in *out; of refuses a NULL handle.
+template <class Handle, class T, class Of, class Get>
+tw_status view_of(Handle handle, const T** out, const char* function, Of&& of, Get&& get) noexcept {
+  return guard([&] {
+    require(out, function, "out");
+    *out = nullptr;
+    *out = get(of(handle, function));
   });
 }
 

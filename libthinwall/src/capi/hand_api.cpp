@@ -1,5 +1,7 @@
 // tw_hand_*: hands through the C ABI (loading, kinematics, closing, the planner and its JSON
 // result), Ferrari-Canny epsilon and the multi-contact deformation.
+#include <type_traits>
+
 #include "base/json.hpp"
 #include "capi/gripper_handles.hpp"
 #include "capi/guard.hpp"
@@ -94,28 +96,25 @@ Json grasp_json(const gripper::Hand& h, const grasp::HandGrasp& g) {
   return out;
 }
 
+// Calls field(c_field, room_field) for every field of the hand plan options but the scores: the
+// one list both directions (translate, the defaults) go through.
+template <class COptions, class RoomOptions, class Field>
+void hand_plan_fields(COptions& c, RoomOptions& r, Field&& field) {
+  field(c.approaches, r.approaches), field(c.rolls, r.rolls), field(c.spreads, r.spreads), field(c.depths, r.depths);
+  field(c.clearance, r.clearance), field(c.standoff, r.standoff), field(c.tolerance, r.closing.tolerance);
+  field(c.palm_contact, r.palm_contact), field(c.min_contacts, r.min_contacts), field(c.friction, r.friction);
+  field(c.cone_edges, r.cone_edges), field(c.epsilon_weight, r.epsilon_weight), field(c.top, r.top);
+  field(c.nms_distance, r.nms_distance), field(c.nms_angle_deg, r.nms_angle_deg), field(c.shortlist, r.shortlist);
+  field(c.seed, r.seed), field(c.threads, r.threads), field(c.ground, r.ground);
+}
+
+// Assigns a value across the C/room type boundary (int <-> bool, int32_t <-> int).
+constexpr auto assign = [](auto& to, const auto& from) { to = static_cast<std::decay_t<decltype(to)>>(from); };
+
 grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   grasp::HandPlanOptions out;
   out.scores = tw::capi::translate(o.scores);
-  out.approaches = o.approaches;
-  out.rolls = o.rolls;
-  out.spreads = o.spreads;
-  out.depths = o.depths;
-  out.clearance = o.clearance;
-  out.standoff = o.standoff;
-  out.closing.tolerance = o.tolerance;
-  out.palm_contact = o.palm_contact != 0;
-  out.min_contacts = o.min_contacts;
-  out.friction = o.friction;
-  out.cone_edges = o.cone_edges;
-  out.epsilon_weight = o.epsilon_weight;
-  out.top = o.top;
-  out.nms_distance = o.nms_distance;
-  out.nms_angle_deg = o.nms_angle_deg;
-  out.shortlist = o.shortlist;
-  out.seed = o.seed;
-  out.threads = o.threads;
-  out.ground = o.ground != 0;
+  hand_plan_fields(o, out, [](const auto& c, auto& room) { assign(room, c); });
   return out;
 }
 
@@ -126,13 +125,8 @@ extern "C" {
 TW_API tw_status tw_hand_load(const char* urdf_path, const tw_gripper_options* options, tw_hand* out) {
   return guard([&] {
     require(urdf_path, "tw_hand_load", "urdf_path");
-    require(out, "tw_hand_load", "out");
-    *out = nullptr;
-    const auto o = read_options(options, tw_gripper_options_default, "tw_hand_load");
-    gripper::GripperOptions ho;
-    if (o.config_path) ho.config_path = o.config_path;
-    ho.load = load_options(o);
-    auto hand = gripper::load_hand(urdf_path, ho);
+    tw::capi::reset_out(out, "tw_hand_load");
+    auto hand = gripper::load_hand(urdf_path, gripper_options(options, "tw_hand_load"));
     auto handle = std::make_unique<tw_hand_s>();
     handle->collision = std::make_shared<const gripper::GripperCollision>(*hand->model);
     handle->description = describe(*hand).dump();
@@ -239,27 +233,9 @@ TW_API tw_status tw_hand_distance(tw_hand hand, tw_mesh mesh, const double pose[
 
 TW_API void tw_hand_plan_options_default(tw_hand_plan_options* o) {
   if (!clear_options(o)) return;
-  const grasp::HandPlanOptions d;
+  grasp::HandPlanOptions d;
   tw_score_options_default(&o->scores);
-  o->approaches = d.approaches;
-  o->rolls = d.rolls;
-  o->spreads = d.spreads;
-  o->depths = d.depths;
-  o->clearance = d.clearance;
-  o->standoff = d.standoff;
-  o->tolerance = d.closing.tolerance;
-  o->palm_contact = d.palm_contact;
-  o->min_contacts = d.min_contacts;
-  o->friction = d.friction;
-  o->cone_edges = d.cone_edges;
-  o->epsilon_weight = d.epsilon_weight;
-  o->top = d.top;
-  o->nms_distance = d.nms_distance;
-  o->nms_angle_deg = d.nms_angle_deg;
-  o->shortlist = d.shortlist;
-  o->seed = d.seed;
-  o->threads = d.threads;
-  o->ground = d.ground;
+  hand_plan_fields(*o, d, [](auto& c, const auto& room) { assign(c, room); });
 }
 
 TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand, const tw_hand_plan_options* options,
@@ -268,8 +244,7 @@ TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand
     require(model, "tw_hand_plan", "model");
     require(map, "tw_hand_plan", "map");
     const auto& h = get(hand, "tw_hand_plan");
-    require(out, "tw_hand_plan", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_hand_plan");
     const tw_hand_plan_options given = read_options(options, tw_hand_plan_options_default, "tw_hand_plan");
     check_score_options(given.scores, "tw_hand_plan");
     const auto o = translate(given);

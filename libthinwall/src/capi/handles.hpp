@@ -2,9 +2,11 @@
 // handle can be read from several threads and a derived handle keeps its inputs alive.
 #pragma once
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "base/error.hpp"
 #include "fem/model.hpp"
 #include "fem/pinch_curve.hpp"
 #include "fem/stiffness_map.hpp"
@@ -52,3 +54,13 @@ struct tw_grasp_set_s {
   std::vector<std::vector<const char*>> joint_names;  // c_str() views for tw_grasp_set_joints
   std::vector<std::unique_ptr<tw_pinch_curve_s>> curves;  // borrowed by tw_grasp_set_curve
 };
+
+namespace tw::capi {
+
+// The model behind a handle, refusing a NULL handle (naming the function).
+inline const fem::Model& model_of(tw_model model, const char* function) {
+  if (!model) throw Error(Status::invalid_argument, std::string(function) + ": model is NULL");
+  return *model->model;
+}
+
+}  // namespace tw::capi

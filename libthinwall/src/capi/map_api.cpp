@@ -31,11 +31,7 @@ const tw::fem::StiffnessMap& map_of(tw_stiffness_map map, const char* function) 
 // Runs body with the map of a handle and writes a view pointer through out.
 template <class T, class Get>
 tw_status view(tw_stiffness_map map, const T** out, const char* function, Get get) {
-  return guard([&] {
-    require(out, function, "out");
-    *out = nullptr;
-    *out = get(map_of(map, function));
-  });
+  return tw::capi::view_of(map, out, function, map_of, get);
 }
 
 // Checks per-vertex stiffness values and partners, then builds the map (fem::map_from_stiffness).
@@ -58,6 +54,13 @@ tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* 
                                      force);
 }
 
+// The caller's options over the defaults, checked and translated for the fem room.
+tw::fem::StiffnessOptions stiffness_options(const tw_stiffness_options* given, const char* function) {
+  const tw_stiffness_options o = tw::capi::read_options(given, tw_stiffness_options_default, function);
+  require_finite(o.force, function, "options.force", true);
+  return tw::capi::translate(o);
+}
+
 }  // namespace
 
 extern "C" {
@@ -74,12 +77,9 @@ TW_API tw_status tw_stiffness_map_compute(tw_model model, const tw_stiffness_opt
                                           tw_progress_fn progress, void* user, tw_stiffness_map* out) {
   return guard([&] {
     const char* fn = "tw_stiffness_map_compute";
-    require(out, fn, "out");
-    *out = nullptr;
-    require(model, fn, "model");
-    const tw_stiffness_options o = tw::capi::read_options(options, tw_stiffness_options_default, fn);
-    require_finite(o.force, fn, "options.force", true);
-    publish(tw::fem::compute_stiffness_map(*model->model, tw::capi::translate(o), progress, user), out);
+    tw::capi::reset_out(out, fn);
+    const tw::fem::Model& m = tw::capi::model_of(model, fn);
+    publish(tw::fem::compute_stiffness_map(m, stiffness_options(options, fn), progress, user), out);
   });
 }
 
@@ -87,8 +87,7 @@ TW_API tw_status tw_stiffness_map_from_arrays(tw_mesh mesh, const double* stiffn
                                               double force, tw_stiffness_map* out) {
   return guard([&] {
     const char* fn = "tw_stiffness_map_from_arrays";
-    require(out, fn, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, fn);
     require(mesh, fn, "mesh");
     require(stiffness, fn, "stiffness");
     require_finite(force, fn, "force", true);
@@ -108,8 +107,7 @@ TW_API tw_status tw_stiffness_map_save(tw_stiffness_map map, const char* path) {
 
 TW_API tw_status tw_stiffness_map_load(const char* path, tw_stiffness_map* out) {
   return guard([&] {
-    require(out, "tw_stiffness_map_load", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_stiffness_map_load");
     require(path, "tw_stiffness_map_load", "path");
     publish(tw::io::load_twmap(path), out);
   });
@@ -117,8 +115,7 @@ TW_API tw_status tw_stiffness_map_load(const char* path, tw_stiffness_map* out) 
 
 TW_API tw_status tw_stiffness_map_mesh(tw_stiffness_map map, tw_mesh* out) {
   return guard([&] {
-    require(out, "tw_stiffness_map_mesh", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_stiffness_map_mesh");
     map_of(map, "tw_stiffness_map_mesh");
     *out = &map->mesh;
   });

@@ -78,8 +78,7 @@ TW_API void tw_mesh_options_default(tw_mesh_options* o) {
 
 TW_API tw_status tw_mesh_load(const char* path, const tw_mesh_options* options, tw_mesh* out) {
   return guard([&] {
-    require(out, "tw_mesh_load", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_mesh_load");
     require(path, "tw_mesh_load", "path");
     const tw::MeshOptions o = mesh_options(options, "tw_mesh_load");
     tw::Vertices vertices;
@@ -93,8 +92,7 @@ TW_API tw_status tw_mesh_create(const double* vertices, int32_t nv, const int32_
                                 const tw_mesh_options* options, tw_mesh* out) {
   return guard([&] {
     const char* f = "tw_mesh_create";
-    require(out, f, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, f);
     require(vertices, f, "vertices");
     require(faces, f, "faces");
     if (nv < 3 || nf < 1)
@@ -111,8 +109,7 @@ TW_API tw_status tw_mesh_create(const double* vertices, int32_t nv, const int32_
 TW_API tw_status tw_mesh_remesh(tw_mesh mesh, double target_edge, const tw_mesh_options* options, tw_mesh* out) {
   return guard([&] {
     const char* f = "tw_mesh_remesh";
-    require(out, f, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, f);
     const tw::Mesh& m = mesh_of(mesh, f);
     require_finite(target_edge, f, "target_edge");
     if (target_edge < 0)
@@ -175,8 +172,7 @@ TW_API tw_status tw_mesh_hash(tw_mesh mesh, char out[17]) {
 TW_API tw_status tw_mesh_neighbours(tw_mesh mesh, double radius, tw_neighbours* out) {
   return guard([&] {
     const char* f = "tw_mesh_neighbours";
-    require(out, f, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, f);
     const tw::Mesh& m = mesh_of(mesh, f);
     require_finite(radius, f, "radius", true);
     *out = new tw_neighbours_s{tw::radius_neighbours(m, radius)};

@@ -16,11 +16,7 @@ using tw::Error;
 using tw::capi::guard;
 using tw::capi::require;
 
-// The model behind a handle, refusing NULL.
-const tw::fem::Model& model_of(tw_model model, const char* function) {
-  require(model, function, "model");
-  return *model->model;
-}
+using tw::capi::model_of;
 
 // The k vertex ids, each checked against the model's vertex count.
 std::vector<int32_t> read_ids(const tw::fem::Model& model, int32_t k, const int32_t* ids, const char* function) {
@@ -88,8 +84,7 @@ TW_API void tw_model_options_default(tw_model_options* o) {
 TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, tw_progress_fn progress, void* user,
                                  tw_model* out) {
   return guard([&] {
-    require(out, "tw_model_create", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_model_create");
     require(mesh, "tw_model_create", "mesh");
     const tw_model_options o = tw::capi::read_options(options, tw_model_options_default, "tw_model_create");
     if (o.antipodes.struct_size != sizeof(tw_antipode_options))

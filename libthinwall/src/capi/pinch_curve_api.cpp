@@ -22,11 +22,7 @@ const tw::fem::PinchCurve& curve_of(tw_pinch_curve curve, const char* function) 
 // Writes a view of one of the curve's arrays through out.
 template <class T, class Get>
 tw_status view(tw_pinch_curve curve, const T** out, const char* function, Get get) {
-  return guard([&] {
-    require(out, function, "out");
-    *out = nullptr;
-    *out = get(curve_of(curve, function)).data();
-  });
+  return tw::capi::view_of(curve, out, function, curve_of, [&](const tw::fem::PinchCurve& c) { return get(c).data(); });
 }
 
 }  // namespace
@@ -46,9 +42,8 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
                                       tw_progress_fn progress, void* user, tw_pinch_curve* out) {
   return guard([&] {
     const char* fn = "tw_model_pinch_curve";
-    require(out, fn, "out");
-    *out = nullptr;
-    require(model, fn, "model");
+    tw::capi::reset_out(out, fn);
+    const tw::fem::Model& m = tw::capi::model_of(model, fn);
     const tw_pinch_curve_options o = tw::capi::read_options(options, tw_pinch_curve_options_default, fn);
     tw::capi::require_finite(o.force_max, fn, "options.force_max", true);
     tw::fem::PinchCurveOptions po;
@@ -59,7 +54,7 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
     po.threads = o.threads;
     tw::report_progress(progress, user, 0.0, "pinch curve: starting");
     tw::fem::PinchCurve curve = tw::fem::pinch_curve(
-        *model->model, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });
+        m, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });
     tw::report_progress(progress, user, 1.0, "pinch curve: done");
     *out = new tw_pinch_curve_s{std::make_shared<const tw::fem::PinchCurve>(std::move(curve))};
   });
@@ -130,8 +125,7 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
                                                void* user, tw_grasp_set* out) {
   return guard([&] {
     const char* fn = "tw_grasp_set_nonlinear_window";
-    require(out, fn, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, fn);
     require(set, fn, "set");
     require(model, fn, "model");
     const tw_nonlinear_window_options o = tw::capi::read_options(options, tw_nonlinear_window_options_default, fn);
@@ -159,8 +153,7 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
 TW_API tw_status tw_grasp_set_curve(tw_grasp_set set, int32_t i, tw_pinch_curve* out) {
   return guard([&] {
     const char* fn = "tw_grasp_set_curve";
-    require(out, fn, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, fn);
     require(set, fn, "set");
     if (i < 0 || static_cast<size_t>(i) >= set->curves.size())
       throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": i = " + std::to_string(i) + " is not a grasp of the " +

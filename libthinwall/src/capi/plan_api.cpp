@@ -34,8 +34,7 @@ TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan
   return guard([&] {
     require(map, "tw_plan", "map");
     require(gripper, "tw_plan", "gripper");
-    require(out, "tw_plan", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_plan");
     const auto o = read_options(options, tw_plan_options_default, "tw_plan");
     check_plan_options(o, "tw_plan");
     auto set = std::make_shared<const grasp::GraspSet>(

@@ -36,8 +36,7 @@ extern "C" {
 TW_API tw_status tw_plugin_load(const char* name_or_path, tw_plugin* out) {
   return guard([&] {
     require(name_or_path, "tw_plugin_load", "name_or_path");
-    require(out, "tw_plugin_load", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_plugin_load");
     auto handle = std::make_unique<tw_plugin_s>();
     handle->library = plugin::find(name_or_path);
     *out = handle.release();

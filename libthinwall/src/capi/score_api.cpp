@@ -68,8 +68,7 @@ TW_API void tw_rank_options_default(tw_rank_options* o) {
 TW_API tw_status tw_rank_point_contacts(tw_stiffness_map map, const tw_rank_options* options, tw_grasp_set* out) {
   return guard([&] {
     require(map, "tw_rank_point_contacts", "map");
-    require(out, "tw_rank_point_contacts", "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, "tw_rank_point_contacts");
     tw_rank_options o = tw::capi::read_options(options, tw_rank_options_default, "tw_rank_point_contacts");
     if (options && options->struct_size >= offsetof(tw_rank_options, scores) + sizeof(tw_score_options))
       o.scores = tw::capi::read_options(&options->scores, tw_score_options_default, "tw_rank_point_contacts");

@@ -83,8 +83,7 @@ TW_API tw_status tw_mesh_walls(tw_mesh mesh, const tw_wall_options* options, dou
 TW_API tw_status tw_mesh_midsurface(tw_mesh mesh, const tw_wall_options* options, tw_midsurface* out) {
   return guard([&] {
     const char* f = "tw_mesh_midsurface";
-    require(out, f, "out");
-    *out = nullptr;
+    tw::capi::reset_out(out, f);
     require(mesh, f, "mesh");
     tw::WallSettings walls;
     tw::MidSurfaceSettings mid;

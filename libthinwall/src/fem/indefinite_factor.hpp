@@ -14,8 +14,6 @@ class IndefiniteFactor {
   // Analyzes the pattern of a (its values are not used).
   explicit IndefiniteFactor(const LowerCsc& pattern);
   ~IndefiniteFactor();
-  IndefiniteFactor(const IndefiniteFactor&) = delete;
-  IndefiniteFactor& operator=(const IndefiniteFactor&) = delete;
 
   // Factors a matrix of the analyzed pattern. Returns false (never throws) when a pivot is zero
   // or not finite: the matrix is singular there. Negative pivots are fine.

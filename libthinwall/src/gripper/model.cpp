@@ -16,6 +16,7 @@
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "mesh/primitives.hpp"
 #include "mesh/build.hpp"
 
 namespace tw::gripper {
@@ -112,25 +113,7 @@ void tessellate(Shape shape, const Eigen::Vector3d& size, Vertices& v, Faces& f)
       tris.emplace_back(2 * n + 1, a + 1, b + 1);
     }
   } else {
-    const int rings = 8, sectors = 16;
-    const double r = size.x();
-    points.emplace_back(0, 0, -r);
-    for (int i = 1; i < rings; ++i)
-      for (int j = 0; j < sectors; ++j) {
-        double t = M_PI * i / rings - M_PI / 2, p = 2 * M_PI * j / sectors;
-        points.emplace_back(r * std::cos(t) * std::cos(p), r * std::cos(t) * std::sin(p), r * std::sin(t));
-      }
-    points.emplace_back(0, 0, r);
-    auto at = [&](int i, int j) { return 1 + (i - 1) * sectors + (j % sectors); };
-    const int top = static_cast<int>(points.size()) - 1;
-    for (int j = 0; j < sectors; ++j) {
-      tris.emplace_back(0, at(1, j + 1), at(1, j));
-      tris.emplace_back(top, at(rings - 1, j), at(rings - 1, j + 1));
-      for (int i = 1; i < rings - 1; ++i) {
-        tris.emplace_back(at(i, j), at(i, j + 1), at(i + 1, j + 1));
-        tris.emplace_back(at(i, j), at(i + 1, j + 1), at(i + 1, j));
-      }
-    }
+    append_sphere(size.x(), 8, 16, points, tris);
   }
   v.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (size_t i = 0; i < points.size(); ++i) v.row(static_cast<Eigen::Index>(i)) = points[i].transpose();

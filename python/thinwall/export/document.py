@@ -47,12 +47,10 @@ def grasps_document(grasps, gripper=None, mesh_file=None, scale=1.0, map_file=No
     ``timings=False`` leaves wall-clock fields out of the provenance (reproducible files)."""
     items = []
     for g in grasps:
-        item = g.to_dict()
+        item = g.to_dict()  # with the library's grasp_frame (tw_grasp.grasp_frame)
         if gripper is None:
-            item["grasp_frame"] = g.pose.tolist()
             item["pre_grasp_joints"] = {}
         else:
-            item["grasp_frame"] = (g.pose @ gripper.tcp(g.width)).tolist()
             item["pre_grasp_joints"] = gripper.joint_values(
                 min(g.width + pregrasp_margin, gripper.width_range[1]))
         items.append(item)
