@@ -14,7 +14,6 @@ PYTHON_FOR_VENV ?= /usr/bin/python3
 VENV := .venv
 BUILD := build
 BUILD_ASAN := build-asan
-BUILD_FUZZ := build-fuzz
 # Seconds each libFuzzer target runs in `make fuzz` (CI: 60; see docs/fuzzing.md).
 FUZZ_SECONDS ?= 60
 JOBS ?= 2
@@ -29,7 +28,7 @@ ifneq ($(BLAS_CORE),)
 export OPENBLAS_CORETYPE := $(BLAS_CORE)
 endif
 
-.PHONY: demo test blas-core setup apt venv build build-asan build-fuzz fuzz test-c test-asan test-python clean
+.PHONY: demo test blas-core setup apt venv build build-asan fuzz test-c test-asan test-python clean
 
 # The whole chain on the built-in bottle: stiffness map, scores, best grasps, Fig. 1-style PNG.
 demo: setup build
@@ -65,25 +64,20 @@ $(BUILD)/build.ninja:
 build: $(BUILD)/build.ninja
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The sanitizer build: clang 14, ASan + UBSan, the tests and the libFuzzer targets in one tree
+# (the library carries the fuzzer coverage instrumentation, which the tests simply ignore), so
+# `make test` and `make fuzz` compile the library once more, not twice.
 $(BUILD_ASAN)/build.ninja:
-	cmake -S . -B $(BUILD_ASAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTW_SANITIZE=ON
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(BUILD_ASAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTW_FUZZ=ON
 
 build-asan: $(BUILD_ASAN)/build.ninja
 	cmake --build $(BUILD_ASAN) -j $(JOBS)
 
-# The fuzz build: clang 14, ASan + UBSan + libFuzzer, only the library and the fuzz targets.
-$(BUILD_FUZZ)/build.ninja:
-	CC=clang-14 CXX=clang++-14 cmake -S . -B $(BUILD_FUZZ) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DTW_FUZZ=ON -DTW_BUILD_TESTS=OFF
-
-build-fuzz: $(BUILD_FUZZ)/build.ninja
-	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzzers
-
 # The CI fuzz targets (or FUZZ_TARGETS) for FUZZ_SECONDS each on their seed corpora; a finding
 # fails (tests/fuzz/run.sh).
 FUZZ_TARGETS ?=
-fuzz: apt build-fuzz
-	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh $(BUILD_FUZZ) $(FUZZ_TARGETS)
+fuzz: apt build-asan
+	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh $(BUILD_ASAN) $(FUZZ_TARGETS)
 
 test-c: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
@@ -97,4 +91,4 @@ test-python: build venv
 	$(VENV)/bin/python -m pytest -q tests/python
 
 clean:
-	rm -rf $(BUILD) $(BUILD_ASAN) $(BUILD_FUZZ)
+	rm -rf $(BUILD) $(BUILD_ASAN)

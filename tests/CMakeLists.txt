@@ -25,4 +25,8 @@ endforeach()
 # The public header must compile as plain C.
 add_executable(abi_header_is_c ${CMAKE_CURRENT_SOURCE_DIR}/c/header_is_c.c)
 target_link_libraries(abi_header_is_c PRIVATE thinwall)
+if(TW_SANITIZE)
+  # clang's C driver leaves out the C++ half of the UBSan runtime the library's checks call.
+  set_target_properties(abi_header_is_c PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 add_test(NAME abi_header_is_c COMMAND abi_header_is_c)

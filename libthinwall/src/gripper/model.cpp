@@ -283,6 +283,22 @@ void check_joint_numbers(const urdf::Joint& j, const std::string& source) {
     throw Error(TW_ERR_PARSE, source + ": joint " + j.name + " has a non-finite mimic multiplier or offset");
 }
 
+// urdfdom links hold their children by shared_ptr, so a URDF whose joints form a cycle leaves a
+// reference cycle that would outlive the parsed model: cutting every link's child lists on the way
+// out frees it whichever way parse_urdf leaves.
+class ParsedUrdf {
+ public:
+  ~ParsedUrdf() {
+    if (!model) return;
+    for (auto& [name, link] : model->links_)
+      if (link) {
+        link->child_links.clear();
+        link->child_joints.clear();
+      }
+  }
+  urdf::ModelInterfaceSharedPtr model;
+};
+
 bool ignored_by_default(const std::string& name, const LoadOptions& options) {
   for (const auto& link : options.keep_links)
     if (link == name) return false;
@@ -298,7 +314,8 @@ bool ignored_by_default(const std::string& name, const LoadOptions& options) {
 
 ModelPtr parse_urdf(const std::string& xml, const std::string& base_folder, const std::string& source,
                     const LoadOptions& options) {
-  urdf::ModelInterfaceSharedPtr parsed;
+  ParsedUrdf holder;
+  urdf::ModelInterfaceSharedPtr& parsed = holder.model;
   std::string log;
   bool logged_errors = false;
   {
