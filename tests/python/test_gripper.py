@@ -134,6 +134,20 @@ def test_palm_inside_the_bottle_is_rejected(maps):
 
 
 @needs_assets
+def test_grasp_frame_is_the_tcp_frame_of_the_root_pose(maps):
+    """tw_grasp.grasp_frame (ABI 0.2) is DESIGN.md §7's frame: pose (the root) @ tcp(width), with
+    its origin at the grasp centre; to 1e-9 m."""
+    _, smap = maps["bleach"]
+    g = thinwall.Gripper.from_urdf(ASSETS / GRIPPERS["wsg50"][0])
+    grasps = thinwall.plan(smap, g, top=3, seed=3, max_pairs=100)
+    assert len(grasps) > 0
+    for x in grasps:
+        np.testing.assert_allclose(x.grasp_frame, x.pose @ g.tcp(x.width), atol=1e-9)
+        np.testing.assert_allclose(x.grasp_frame[:3, 3], x.centre, atol=1e-9)
+        assert x.to_dict()["grasp_frame"] == x.grasp_frame.tolist()
+
+
+@needs_assets
 def test_same_seed_same_ranking(maps):
     _, smap = maps["bleach"]
     g = thinwall.Gripper.from_urdf(ASSETS / GRIPPERS["wsg50"][0])

@@ -113,6 +113,15 @@ def test_ranked_grasps_are_consistent(synthetic):
     assert json.loads(text)["grasps"][0]["scores"]["S_G"] == pytest.approx(grasps[0].S_G)
 
 
+def test_point_contacts_grasp_frame_is_their_pose(synthetic):
+    """Ideal point tips have no root link: tw_grasp.grasp_frame equals pose exactly."""
+    grasps = thinwall.rank_point_contacts(synthetic, top=5)
+    assert len(grasps) > 0
+    for g in grasps:
+        assert np.array_equal(g.grasp_frame, g.pose)
+        np.testing.assert_allclose(g.grasp_frame[:3, 3], g.centre, atol=1e-12)
+
+
 def test_ranking_options_shape_the_list(synthetic):
     everything = thinwall.rank_point_contacts(synthetic, top=0, nms_distance=0, feasible_only=False)
     assert len(everything) == everything.provenance["candidates"]
