@@ -40,20 +40,22 @@ def _link_unnamed(fd, name) -> None:
 
 
 def write_atomically(path, write) -> None:
-    """Calls write(binary file) on an unnamed temporary in path's folder, then renames it over
-    path: the target is the old file or the whole new one, and nothing is left on failure."""
+    """The one way the package writes a file: refuses a path that exists as anything but a
+    regular file (check_output_path), calls write(binary file: readable, writable, seekable) on
+    an unnamed temporary in path's folder, then renames it over path: the target is the old file
+    or the whole new one, and nothing is left behind on failure."""
     path = check_output_path(path)
     folder = path.parent if str(path.parent) else Path(".")
     temporary = path.with_name(f"{path.name}.tmp.{os.getpid()}")
     try:
-        fd = os.open(folder, os.O_TMPFILE | os.O_WRONLY, 0o644)
+        fd = os.open(folder, os.O_TMPFILE | os.O_RDWR, 0o644)
         unnamed = True
     except (AttributeError, OSError):  # a file system without O_TMPFILE
-        fd = os.open(temporary, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        fd = os.open(temporary, os.O_CREAT | os.O_EXCL | os.O_RDWR, 0o644)
         unnamed = False
     named = not unnamed
     try:
-        with os.fdopen(fd, "wb") as out:
+        with os.fdopen(fd, "w+b") as out:
             write(out)
             out.flush()
             os.fsync(out.fileno())

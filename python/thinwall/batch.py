@@ -233,17 +233,15 @@ def _write_grasps(task, smap, folder, threads, outputs, timings) -> tuple:
 
 def _figure(smap, grasps, gripper, path, params) -> str:
     """The Fig. 1-style figure of an object with its best grasps (atomically written)."""
-    from .export import atomic_output
     from .scores import score_maps
     up = params["up"] or (0.0, 0.0, 1.0)
     maps = score_maps(smap, force=params["force"], up=up)
-    with atomic_output(path) as temporary:
-        if gripper is None:
-            from .plot import score_figure
-            score_figure(smap, maps, grasps, path=temporary, title=path.stem, up=up)
-        else:
-            from .gripper_plot import gripper_figure
-            gripper_figure(smap, maps, grasps, gripper, path=temporary, title=path.stem, up=up)
+    if gripper is None:
+        from .plot import score_figure
+        score_figure(smap, maps, grasps, path=path, title=path.stem, up=up)
+    else:
+        from .gripper_plot import gripper_figure
+        gripper_figure(smap, maps, grasps, gripper, path=path, title=path.stem, up=up)
     return str(path)
 
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -111,6 +113,43 @@ TEST_F(Hostile, ObjWithManyMaterialSwitchesLoadsAsGeometry) {
   ASSERT_EQ(tw_mesh_size(mesh, &nv, &nf), TW_OK);
   EXPECT_EQ(nf, 4);  // the 100000 copies of face 1 2 3 are duplicates
   tw_mesh_release(mesh);
+}
+
+// Hangs: assimp guessed the format of a .glb that is not glTF by its content, and its PLY reader
+// spun forever on the PLY text inside (tests/fuzz/regressions/fuzz_mesh_assimp/ply_text_as_glb_hang,
+// found by fuzz_mesh_assimp). A .glb/.gltf must be valid glTF 2 before assimp sees it, and no
+// extension reaches an importer that does not claim it.
+TEST_F(Hostile, AssimpGetsOnlyFilesOfTheFormatTheirExtensionNames) {
+  std::ifstream in(fs::path(TW_SOURCE_DIR) / "tests/fuzz/regressions/fuzz_mesh_assimp/ply_text_as_glb_hang", std::ios::binary);
+  std::string ply((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(ply.size(), 100u);
+  ply.erase(0, 1);  // the fuzz target's format selector
+  tw_mesh mesh = nullptr;
+  const std::string glb = write_file("hang.glb", ply);
+  EXPECT_EQ(tw_mesh_load(glb.c_str(), nullptr, &mesh), TW_ERR_PARSE);
+  EXPECT_NE(message().find("hang.glb: not a valid glTF 2 file: the first 4 bytes are not the GLB magic"), std::string::npos)
+      << message();
+  const std::string gltf = write_file("hang.gltf", ply);
+  EXPECT_EQ(tw_mesh_load(gltf.c_str(), nullptr, &mesh), TW_ERR_PARSE);
+  EXPECT_NE(message().find("hang.gltf"), std::string::npos) << message();
+  // Extensions that several importers (or none) claim went to content guessing too.
+  for (const char* name : {"hang.xml", "hang.xyz", "hang"}) {
+    const std::string path = write_file(name, ply);
+    EXPECT_EQ(tw_mesh_load(path.c_str(), nullptr, &mesh), TW_ERR_PARSE) << name;
+    EXPECT_NE(message().find(name), std::string::npos) << message();
+  }
+  // The GLB's structure: a length that is not the file's, a buffer file that is a FIFO.
+  std::string header = std::string("glTF") + std::string("\x02\0\0\0", 4) + std::string("\x40\0\0\0", 4);
+  const std::string short_glb = write_file("short.glb", header);
+  EXPECT_EQ(tw_mesh_load(short_glb.c_str(), nullptr, &mesh), TW_ERR_PARSE);
+  EXPECT_NE(message().find("length is 64 bytes but the file has 12"), std::string::npos) << message();
+  ASSERT_EQ(::mkfifo((dir / "pipe.bin").c_str(), 0600), 0);
+  const std::string fifo_buffer = write_file("fifo.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":12,"uri":"pipe.bin"}]})");
+  EXPECT_EQ(tw_mesh_load(fifo_buffer.c_str(), nullptr, &mesh), TW_ERR_IO);
+  EXPECT_NE(message().find("FIFO"), std::string::npos) << message();
+  const std::string version1 = write_file("v1.gltf", R"({"asset":{"version":"1.0"}})");
+  EXPECT_EQ(tw_mesh_load(version1.c_str(), nullptr, &mesh), TW_ERR_PARSE);
+  EXPECT_NE(message().find("asset.version is '1.0', not 2.x"), std::string::npos) << message();
 }
 
 // Unbounded parameters: remesh_iterations is limited even when tw_mesh_remesh turns remeshing on.

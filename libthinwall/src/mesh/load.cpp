@@ -22,6 +22,7 @@
 
 #include "base/error.hpp"
 #include "base/files.hpp"
+#include "mesh/assimp_guard.hpp"
 #include "mesh/build.hpp"
 
 namespace tw {
@@ -360,6 +361,7 @@ std::string obj_geometry_only(std::string text) {
 // from the path's extension).
 void read_with_assimp(const std::string& path, Vertices& vertices, Faces& faces, const std::string* memory = nullptr) {
   Assimp::Importer importer;
+  keep_only_importers_of_extension(importer, path);
   // Coordinates as the file stores them (as URDF tools read COLLADA), no Y-up rotation.
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   // No post-processing: assimp's steps abort() on some malformed files (a PLY found by fuzz_mesh);
@@ -436,6 +438,7 @@ void read_mesh_file(const std::string& path, double scale, Vertices& vertices, F
   if (size == 0) parse_error(path, "the file is empty");
   const std::string ext = lower_extension(path);
   if (ext == ".stl") check_stl(path, size);
+  check_gltf(path, ext);
   if (ext == ".off") {
     read_off(path, vertices, faces);
   } else if (ext == ".obj") {

@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 import os
 
-from ._atomic import atomic_output
+from .._files import write_atomically
 from .document import (FORMAT, VERSION, arrays, check_document, grasps_document, load_document,
                        save_document)
 
@@ -36,14 +36,16 @@ def default_path(grasps_json, format) -> str:
 
 def export(document, format, path, **options) -> str:
     """Write ``document`` (a grasps document dict, or the path of a grasps JSON) in ``format``
-    at ``path`` atomically; ``options`` go to the format's writer. Returns the path."""
+    at ``path`` atomically, never over a symlink or special file (ThinwallIOError); ``options``
+    go to the format's writer. Returns the path."""
     module = _module(format)
     if not isinstance(document, dict):
         document = load_document(document)
     else:
         check_document(document)
-    with atomic_output(path) as temporary:
-        module.write(document, temporary, **options)
+    if format == "moveit":  # YAML or JSON by the target's suffix, as moveit.read decides
+        options.setdefault("as_json", os.fspath(path).endswith(".json"))
+    write_atomically(path, lambda out: module.write(document, out, **options))
     return os.fspath(path)
 
 

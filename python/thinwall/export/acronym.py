@@ -16,11 +16,11 @@ from .frames import PANDA_IN_GRASP, from_consumer, to_consumer
 SCORES = ("S_G", "S_d", "S_n", "S_c", "S_h")
 
 
-def write(document: dict, path, success_from_feasible=False) -> None:
-    """Write the document's grasps as ACRONYM-style HDF5 at ``path``."""
+def write(document: dict, out, success_from_feasible=False) -> None:
+    """Write the document's grasps as ACRONYM-style HDF5 onto ``out`` (a seekable binary file)."""
     import h5py
     a = arrays(document)
-    with h5py.File(path, "w") as f:
+    with h5py.File(out, "w") as f:
         f["grasps/transforms"] = to_consumer(a["frames"], PANDA_IN_GRASP)
         for name in SCORES:
             f[f"grasps/qualities/thinwall/{name}"] = a[name]

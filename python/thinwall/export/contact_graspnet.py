@@ -15,20 +15,21 @@ from .document import arrays
 from .frames import PANDA_IN_GRASP, from_consumer, to_consumer
 
 
-def write(document: dict, path, cam_pose=None) -> None:
+def write(document: dict, out, cam_pose=None) -> None:
     """Write the document's grasps; ``cam_pose`` (4x4, camera in the object frame) expresses
     poses and contacts in that camera's frame (default: the object frame)."""
     a = arrays(document)
     cam_pose = np.eye(4) if cam_pose is None else np.asarray(cam_pose, dtype=float)
     to_cam = np.linalg.inv(cam_pose)
     contacts = a["contacts"][:, 0, :] @ to_cam[:3, :3].T + to_cam[:3, 3]
-    _savez(path, pred_grasps_cam=to_cam @ to_consumer(a["frames"], PANDA_IN_GRASP),
+    _savez(out, pred_grasps_cam=to_cam @ to_consumer(a["frames"], PANDA_IN_GRASP),
            scores=a["S_G"], contact_pts=contacts, gripper_openings=a["widths"], cam_pose=cam_pose)
 
 
-def _savez(path, **arrays) -> None:
-    """np.savez with fixed entry dates, so the same grasps give the same bytes."""
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as archive:
+def _savez(out, **arrays) -> None:
+    """np.savez onto the binary file out with fixed entry dates, so the same grasps give the
+    same bytes."""
+    with zipfile.ZipFile(out, "w", zipfile.ZIP_STORED) as archive:
         for key, value in arrays.items():
             info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
             with archive.open(info, "w", force_zip64=True) as entry:

@@ -14,8 +14,8 @@ DEFAULT_HEIGHT = 0.02   # graspnetAPI's default Grasp() height and depth (m)
 DEFAULT_DEPTH = 0.02
 
 
-def write(document: dict, path, object_id=-1, height=DEFAULT_HEIGHT, depth=DEFAULT_DEPTH) -> None:
-    """Write the document's grasps as a GraspGroup array (score = S_G)."""
+def write(document: dict, out, object_id=-1, height=DEFAULT_HEIGHT, depth=DEFAULT_DEPTH) -> None:
+    """Write the document's grasps as a GraspGroup array (score = S_G) onto the binary file ``out``."""
     a = arrays(document)
     frames = to_consumer(a["frames"], GRASPNET_IN_GRASP)
     n = len(frames)
@@ -27,8 +27,7 @@ def write(document: dict, path, object_id=-1, height=DEFAULT_HEIGHT, depth=DEFAU
     rows[:, 4:13] = frames[:, :3, :3].reshape(n, 9)
     rows[:, 13:16] = frames[:, :3, 3]
     rows[:, 16] = object_id
-    with open(path, "wb") as out:
-        np.save(out, rows)
+    np.save(out, rows)
 
 
 def read(path) -> dict:

@@ -79,15 +79,16 @@ def messages(document: dict, object_frame="object", object_id="object",
     return out
 
 
-def write(document: dict, path, **options) -> None:
-    """Write the grasps as a YAML or JSON list of moveit_msgs/Grasp (by the file's suffix)."""
+def write(document: dict, out, as_json=False, **options) -> None:
+    """Write the grasps as a YAML (or, with ``as_json``, JSON) list of moveit_msgs/Grasp onto the
+    binary file ``out``."""
     grasps = messages(document, **options)
-    with open(path, "w", encoding="utf-8") as out:
-        if str(path).endswith(".json"):
-            json.dump(grasps, out, indent=1)
-        else:
-            import yaml
-            yaml.safe_dump(grasps, out, sort_keys=False)
+    if as_json:
+        text = json.dumps(grasps, indent=1)
+    else:
+        import yaml
+        text = yaml.safe_dump(grasps, sort_keys=False)
+    out.write(text.encode("utf-8"))
 
 
 def pose_matrix(pose: dict) -> np.ndarray:

@@ -1,0 +1,140 @@
+// glTF 2 structure checks and the importer restriction in front of assimp (assimp_guard.hpp).
+#include "mesh/assimp_guard.hpp"
+
+#include <strings.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <assimp/BaseImporter.h>
+#include <assimp/Importer.hpp>
+
+#include "base/error.hpp"
+#include "base/files.hpp"
+#include "base/json.hpp"
+
+namespace tw {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr uint32_t kGlbMagic = 0x46546C67;      // "glTF"
+constexpr uint32_t kJsonChunk = 0x4E4F534A;     // "JSON"
+constexpr uint32_t kBinChunk = 0x004E4942;      // "BIN\0"
+constexpr uint64_t kNoBinChunk = UINT64_MAX;
+
+[[noreturn]] void not_gltf(const std::string& path, const std::string& problem) {
+  throw Error(TW_ERR_PARSE, path + ": not a valid glTF 2 file: " + problem);
+}
+
+uint32_t u32_at(const std::string& bytes, size_t at) {
+  uint32_t value;
+  std::memcpy(&value, bytes.data() + at, 4);  // glTF is little-endian, as every target here
+  return value;
+}
+
+// The JSON chunk of a .glb, checked for layout; bin_bytes gets the BIN chunk's length (or kNoBinChunk).
+std::string glb_json_chunk(const std::string& path, const std::string& bytes, uint64_t& bin_bytes) {
+  if (bytes.size() < 12) not_gltf(path, std::to_string(bytes.size()) + " bytes, shorter than the 12-byte GLB header");
+  if (u32_at(bytes, 0) != kGlbMagic) not_gltf(path, "the first 4 bytes are not the GLB magic 'glTF'");
+  if (u32_at(bytes, 4) != 2) not_gltf(path, "GLB version " + std::to_string(u32_at(bytes, 4)) + ", not 2");
+  if (u32_at(bytes, 8) != bytes.size())
+    not_gltf(path, "the GLB header's length is " + std::to_string(u32_at(bytes, 8)) + " bytes but the file has " +
+                       std::to_string(bytes.size()));
+  std::string json;
+  bin_bytes = kNoBinChunk;
+  size_t at = 12;
+  for (int chunk = 0; at < bytes.size(); ++chunk) {
+    const std::string which = "GLB chunk " + std::to_string(chunk);
+    if (bytes.size() - at < 8) not_gltf(path, which + "'s 8-byte header is cut off by the end of the file");
+    const uint32_t length = u32_at(bytes, at), type = u32_at(bytes, at + 4);
+    if (length % 4 != 0) not_gltf(path, which + "'s length " + std::to_string(length) + " is not a multiple of 4");
+    if (length > bytes.size() - at - 8) not_gltf(path, which + " (" + std::to_string(length) + " bytes) runs past the end of the file");
+    if (chunk == 0 && type != kJsonChunk) not_gltf(path, "the first GLB chunk is not the JSON chunk");
+    if (chunk > 0 && type == kJsonChunk) not_gltf(path, which + " is a second JSON chunk");
+    if (chunk > 1 && type == kBinChunk) not_gltf(path, which + " is a BIN chunk that is not the second chunk");
+    if (chunk == 0) json = bytes.substr(at + 8, length);
+    if (chunk == 1 && type == kBinChunk) bin_bytes = length;
+    at += 8 + static_cast<size_t>(length);
+  }
+  if (at == 12) not_gltf(path, "the GLB file has no JSON chunk");
+  return json;
+}
+
+// The document's version and buffers (each a data URI, the GLB's BIN chunk, or a regular file
+// beside path holding at least byteLength bytes: assimp would open and read any path, a FIFO too).
+void check_gltf_document(const std::string& path, const std::string& text, bool binary, uint64_t bin_bytes) {
+  const json::Json doc = json::parse(text, binary ? path + " (GLB JSON chunk)" : path);
+  const json::Json* asset = json::find(doc, "asset");
+  const json::Json* version = asset ? json::find(*asset, "version") : nullptr;
+  if (!version || !version->is_string()) not_gltf(path, "no asset.version string in the JSON");
+  const std::string v = version->get<std::string>();
+  if (v.compare(0, 2, "2.") != 0) not_gltf(path, "asset.version is '" + v + "', not 2.x");
+  const json::Json* buffers = json::find(doc, "buffers");
+  if (!buffers) return;
+  if (!buffers->is_array()) not_gltf(path, "'buffers' is not an array");
+  for (size_t b = 0; b < buffers->size(); ++b) {
+    const std::string which = "buffer " + std::to_string(b);
+    const json::Json& buffer = (*buffers)[b];
+    const json::Json* length = json::find(buffer, "byteLength");
+    if (!length || !length->is_number_unsigned() || length->get<uint64_t>() < 1)
+      not_gltf(path, which + " has no byteLength of at least 1");
+    const uint64_t bytes = length->get<uint64_t>();
+    const json::Json* uri = json::find(buffer, "uri");
+    if (!uri) {
+      if (!binary || b != 0 || bin_bytes == kNoBinChunk || bytes > bin_bytes)
+        not_gltf(path, which + " has no uri and is not the GLB's BIN chunk (or is longer than it)");
+      continue;
+    }
+    if (!uri->is_string()) not_gltf(path, which + "'s uri is not a string");
+    const std::string name = uri->get<std::string>();
+    if (name.compare(0, 5, "data:") == 0) continue;
+    const std::string file = (fs::path(path).parent_path() / name).string();
+    require_regular_file(file);
+    std::error_code error;
+    const uintmax_t size = fs::file_size(file, error);
+    if (error || size < bytes)
+      not_gltf(path, which + "'s file " + file + " has fewer than its byteLength of " + std::to_string(bytes) + " bytes");
+  }
+}
+
+}  // namespace
+
+void check_gltf(const std::string& path, const std::string& lower_extension) {
+  if (lower_extension != ".glb" && lower_extension != ".gltf") return;
+  const std::string bytes = read_regular_file(path);
+  const bool binary = lower_extension == ".glb";
+  uint64_t bin_bytes = kNoBinChunk;
+  const std::string text = binary ? glb_json_chunk(path, bytes, bin_bytes) : bytes;
+  check_gltf_document(path, text, binary, bin_bytes);
+}
+
+void keep_only_importers_of_extension(Assimp::Importer& importer, const std::string& path) {
+  // The rule of Importer::ReadFile: an importer claims a file when "." + one of its extensions
+  // ends the path, compared without case (so "mesh.xml" too).
+  auto claims = [&](Assimp::BaseImporter& candidate) {
+    std::set<std::string> extensions;
+    candidate.GetExtensionList(extensions);
+    for (const std::string& extension : extensions) {
+      const std::string suffix = "." + extension;
+      if (suffix.size() <= path.size() && ::strcasecmp(path.c_str() + path.size() - suffix.size(), suffix.c_str()) == 0)
+        return true;
+    }
+    return false;
+  };
+  for (size_t i = importer.GetImporterCount(); i-- > 0;) {
+    Assimp::BaseImporter* candidate = importer.GetImporter(i);
+    if (!candidate || claims(*candidate)) continue;
+    importer.UnregisterLoader(candidate);       // gives the importer back to us
+    std::unique_ptr<Assimp::BaseImporter> free_it(candidate);
+  }
+  if (importer.GetImporterCount() == 0)
+    throw Error(TW_ERR_PARSE, path + ": no mesh reader for the extension '" + fs::path(path).extension().string() +
+                                  "' (STL, OBJ, PLY, OFF, DAE, GLB/GLTF and the other formats assimp reads by extension)");
+}
+
+}  // namespace tw
