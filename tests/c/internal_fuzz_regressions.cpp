@@ -39,7 +39,6 @@ size_t replay(const std::string& target, void (*body)(const uint8_t*, size_t)) {
 }  // namespace
 
 TEST(FuzzRegressions, MeshReaders) { EXPECT_GT(replay("fuzz_mesh", tw_fuzz::mesh_file), 0u); }
-TEST(FuzzRegressions, MeshReadersOfAssimp) { EXPECT_GT(replay("fuzz_mesh_assimp", tw_fuzz::mesh_file_assimp), 0u); }
 TEST(FuzzRegressions, UrdfWithOverride) { EXPECT_GT(replay("fuzz_urdf", tw_fuzz::urdf_with_override), 0u); }
 TEST(FuzzRegressions, Twmap) { EXPECT_GT(replay("fuzz_twmap", tw_fuzz::twmap_file), 0u); }
 TEST(FuzzRegressions, PluginAnswer) { EXPECT_GT(replay("fuzz_plugin_answer", tw_fuzz::plugin_answer), 0u); }

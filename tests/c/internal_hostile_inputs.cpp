@@ -116,11 +116,11 @@ TEST_F(Hostile, ObjWithManyMaterialSwitchesLoadsAsGeometry) {
 }
 
 // Hangs: assimp guessed the format of a .glb that is not glTF by its content, and its PLY reader
-// spun forever on the PLY text inside (tests/fuzz/regressions/fuzz_mesh_assimp/ply_text_as_glb_hang,
+// spun forever on the PLY text inside (tests/fuzz/regressions/fuzz_mesh/ply_text_as_glb_hang,
 // found by fuzz_mesh_assimp). A .glb/.gltf must be valid glTF 2 before assimp sees it, and no
 // extension reaches an importer that does not claim it.
 TEST_F(Hostile, AssimpGetsOnlyFilesOfTheFormatTheirExtensionNames) {
-  std::ifstream in(fs::path(TW_SOURCE_DIR) / "tests/fuzz/regressions/fuzz_mesh_assimp/ply_text_as_glb_hang", std::ios::binary);
+  std::ifstream in(fs::path(TW_SOURCE_DIR) / "tests/fuzz/regressions/fuzz_mesh/ply_text_as_glb_hang", std::ios::binary);
   std::string ply((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(ply.size(), 100u);
   ply.erase(0, 1);  // the fuzz target's format selector

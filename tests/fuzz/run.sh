@@ -2,8 +2,8 @@
 # Runs every fuzz target for FUZZ_SECONDS (default 60) on a scratch copy of its seed corpus
 # (tests/fuzz/corpus/<target>/, plus tests/fuzz/regressions/<target>/). A finding stops the run
 # with exit 1 and says where the reproducer is and how to turn it into a regression file.
-# usage: tests/fuzz/run.sh BUILD_DIR [TARGET...]   (default: the targets CI runs; fuzz_mesh_assimp,
-# whose open findings are inside assimp (docs/fuzzing.md), only when named)
+# usage: tests/fuzz/run.sh BUILD_DIR [TARGET...]   (default: the 4 targets CI runs; fuzz_mesh covers
+# every mesh format, fuzz_mesh_assimp, for longer runs on glb/gltf/dae alone, shares its corpus)
 set -euo pipefail
 build=${1:?usage: run.sh BUILD_DIR [TARGET...]}
 shift
@@ -20,8 +20,9 @@ status=0
 for target in "${targets[@]}"; do
   corpus="$work/$target"
   mkdir -p "$corpus" "$work/artifacts"
-  seeds=("$here/corpus/$target")
-  [ -d "$here/regressions/$target" ] && seeds+=("$here/regressions/$target")
+  seeds_of=${target/#fuzz_mesh_assimp/fuzz_mesh}
+  seeds=("$here/corpus/$seeds_of")
+  [ -d "$here/regressions/$seeds_of" ] && seeds+=("$here/regressions/$seeds_of")
   echo "== $target: ${seconds} s"
   if ! "$build/bin/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
       -seed="${FUZZ_SEED:-1}" -print_final_stats=1 -artifact_prefix="$work/artifacts/$target-" "$corpus" "${seeds[@]}" \

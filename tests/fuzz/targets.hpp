@@ -39,12 +39,19 @@ inline void expect_clean_refusal(tw_status status) {
   if (status == TW_ERR_INTERNAL || tw_last_error()[0] == '\0') __builtin_trap();
 }
 
-// Mesh readers: the first byte picks the format (so one corpus covers them all), the rest is
-// the file; cleaning runs with the unit check off so that any geometry goes through it.
-inline void mesh_file_as(const char* const* extensions, size_t count, const uint8_t* data, size_t size) {
+// The mesh formats, by the selector byte modulo 7: 0 stl, 1 obj, 2 ply, 3 off (checked first, or
+// read by thinwall itself), 4 glb, 5 gltf, 6 dae (assimp alone, after the glTF 2 checks).
+inline constexpr const char* kMeshExtensions[] = {".stl", ".obj", ".ply", ".off", ".glb", ".gltf", ".dae"};
+inline constexpr size_t kMeshFormats = 7, kFirstAssimpOnlyFormat = 4;
+
+// Mesh readers: the first byte picks the format (so one corpus covers them all), among the
+// formats [first, kMeshFormats) (a selector below first wraps into them), the rest is the file;
+// cleaning runs with the unit check off so that any geometry goes through it.
+inline void mesh_file_from(size_t first, const uint8_t* data, size_t size) {
   if (size < 1) return;
-  const char* ext = extensions[data[0] % count];
-  const std::string path = write_input(std::string("input") + ext, data + 1, size - 1);
+  size_t format = data[0] % kMeshFormats;
+  if (format < first) format = first + format % (kMeshFormats - first);
+  const std::string path = write_input(std::string("input") + kMeshExtensions[format], data + 1, size - 1);
   tw_mesh_options o;
   tw_mesh_options_default(&o);
   o.check_units = 0;
@@ -53,18 +60,12 @@ inline void mesh_file_as(const char* const* extensions, size_t count, const uint
   tw_mesh_release(mesh);
 }
 
-// STL (through assimp, checked first), OBJ (assimp, materials and groups dropped), PLY and OFF
-// (thinwall's own readers): selector 0 stl, 1 obj, 2 ply, 3 off.
-inline void mesh_file(const uint8_t* data, size_t size) {
-  static const char* const kExtensions[] = {".stl", ".obj", ".ply", ".off"};
-  mesh_file_as(kExtensions, 4, data, size);
-}
+// Every mesh format (fuzz_mesh, in CI).
+inline void mesh_file(const uint8_t* data, size_t size) { mesh_file_from(0, data, size); }
 
-// The formats assimp alone reads: selector 0 glb, 1 gltf, 2 dae (docs/fuzzing.md: open findings).
-inline void mesh_file_assimp(const uint8_t* data, size_t size) {
-  static const char* const kExtensions[] = {".glb", ".gltf", ".dae"};
-  mesh_file_as(kExtensions, 3, data, size);
-}
+// Only the formats assimp alone reads, glb, gltf and dae (fuzz_mesh_assimp, for longer runs on
+// them; same corpus and selector bytes as fuzz_mesh).
+inline void mesh_file_assimp(const uint8_t* data, size_t size) { mesh_file_from(kFirstAssimpOnlyFormat, data, size); }
 
 // The URDF loader with an override file: the bytes before the first NUL are the URDF, those
 // after it (when there is a NUL) the override JSON.
