@@ -3,6 +3,7 @@
 
 #include <strings.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -66,8 +67,9 @@ std::string glb_json_chunk(const std::string& path, const std::string& bytes, ui
 }
 
 // The document's version and buffers (each a data URI, the GLB's BIN chunk, or a regular file
-// beside path holding at least byteLength bytes: assimp would open and read any path, a FIFO too).
-void check_gltf_document(const std::string& path, const std::string& text, bool binary, uint64_t bin_bytes) {
+// beside path holding at least byteLength bytes: assimp would open and read any path, a FIFO too);
+// returns the document.
+json::Json check_gltf_document(const std::string& path, const std::string& text, bool binary, uint64_t bin_bytes) {
   const json::Json doc = json::parse(text, binary ? path + " (GLB JSON chunk)" : path);
   const json::Json* asset = json::find(doc, "asset");
   const json::Json* version = asset ? json::find(*asset, "version") : nullptr;
@@ -75,9 +77,8 @@ void check_gltf_document(const std::string& path, const std::string& text, bool 
   const std::string v = version->get<std::string>();
   if (v.compare(0, 2, "2.") != 0) not_gltf(path, "asset.version is '" + v + "', not 2.x");
   const json::Json* buffers = json::find(doc, "buffers");
-  if (!buffers) return;
-  if (!buffers->is_array()) not_gltf(path, "'buffers' is not an array");
-  for (size_t b = 0; b < buffers->size(); ++b) {
+  if (buffers && !buffers->is_array()) not_gltf(path, "'buffers' is not an array");
+  for (size_t b = 0; buffers && b < buffers->size(); ++b) {
     const std::string which = "buffer " + std::to_string(b);
     const json::Json& buffer = (*buffers)[b];
     const json::Json* length = json::find(buffer, "byteLength");
@@ -100,6 +101,68 @@ void check_gltf_document(const std::string& path, const std::string& text, bool 
     if (error || size < bytes)
       not_gltf(path, which + "'s file " + file + " has fewer than its byteLength of " + std::to_string(bytes) + " bytes");
   }
+  return doc;
+}
+
+// An unsigned integer member of object (absent: fallback; anything else: refused).
+uint64_t count_member(const std::string& path, const json::Json& object, const char* key, const std::string& which,
+                      uint64_t fallback) {
+  const json::Json* member = json::find(object, key);
+  if (!member) return fallback;
+  if (!member->is_number_unsigned()) not_gltf(path, which + "'s " + key + " is not a non-negative integer");
+  return member->get<uint64_t>();
+}
+
+// Bytes of one element of an accessor (0 for an unknown component or element type).
+uint64_t element_bytes(uint64_t component_type, const std::string& type) {
+  const uint64_t component = component_type == 5120 || component_type == 5121   ? 1
+                             : component_type == 5122 || component_type == 5123 ? 2
+                             : component_type == 5125 || component_type == 5126 ? 4
+                                                                                : 0;
+  const uint64_t components = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" || type == "MAT2" ? 4
+                              : type == "MAT3" ? 9 : type == "MAT4" ? 16 : 0;
+  return component * components;
+}
+
+// Every accessor inside its buffer view and every buffer view inside its buffer (assimp allocates
+// count elements before it looks), with at most 2^31 elements.
+void check_gltf_ranges(const std::string& path, const json::Json& doc) {
+  const json::Json* buffers = json::find(doc, "buffers");
+  const json::Json* views = json::find(doc, "bufferViews");
+  const json::Json* accessors = json::find(doc, "accessors");
+  if ((views && !views->is_array()) || (accessors && !accessors->is_array()))
+    not_gltf(path, "'bufferViews' or 'accessors' is not an array");
+  const size_t buffer_count = buffers ? buffers->size() : 0, view_count = views ? views->size() : 0;
+  for (size_t v = 0; v < view_count; ++v) {
+    const std::string which = "bufferView " + std::to_string(v);
+    const uint64_t buffer = count_member(path, (*views)[v], "buffer", which, UINT64_MAX);
+    if (buffer >= buffer_count) not_gltf(path, which + " names no buffer of the file");
+    const uint64_t capacity = (*buffers)[buffer]["byteLength"].get<uint64_t>();
+    const uint64_t offset = count_member(path, (*views)[v], "byteOffset", which, 0);
+    const uint64_t length = count_member(path, (*views)[v], "byteLength", which, 0);
+    if (offset > capacity || length > capacity - offset)
+      not_gltf(path, which + " (offset " + std::to_string(offset) + ", " + std::to_string(length) +
+                         " bytes) runs past the end of buffer " + std::to_string(buffer));
+  }
+  for (size_t a = 0; accessors && a < accessors->size(); ++a) {
+    const std::string which = "accessor " + std::to_string(a);
+    const json::Json& accessor = (*accessors)[a];
+    const json::Json* type = json::find(accessor, "type");
+    const uint64_t element = element_bytes(count_member(path, accessor, "componentType", which, 0),
+                                           type && type->is_string() ? type->get<std::string>() : "");
+    if (element == 0) not_gltf(path, which + " has an unknown componentType or type");
+    const uint64_t count = count_member(path, accessor, "count", which, 0);
+    if (count < 1 || count > (1ull << 31)) not_gltf(path, which + "'s count " + std::to_string(count) + " is not in 1..2^31");
+    const uint64_t view = count_member(path, accessor, "bufferView", which, UINT64_MAX);
+    if (view == UINT64_MAX) continue;
+    if (view >= view_count) not_gltf(path, which + " names no bufferView of the file");
+    const uint64_t length = count_member(path, (*views)[view], "byteLength", which, 0);
+    const uint64_t stride = std::max(element, count_member(path, (*views)[view], "byteStride", which, 0));
+    const uint64_t offset = count_member(path, accessor, "byteOffset", which, 0);
+    if (stride > 255 || offset > length || (count - 1) * stride + element > length - offset)
+      not_gltf(path, which + " (" + std::to_string(count) + " elements of " + std::to_string(element) +
+                         " bytes) runs past the end of bufferView " + std::to_string(view));
+  }
 }
 
 }  // namespace
@@ -110,7 +173,7 @@ void check_gltf(const std::string& path, const std::string& lower_extension) {
   const bool binary = lower_extension == ".glb";
   uint64_t bin_bytes = kNoBinChunk;
   const std::string text = binary ? glb_json_chunk(path, bytes, bin_bytes) : bytes;
-  check_gltf_document(path, text, binary, bin_bytes);
+  check_gltf_ranges(path, check_gltf_document(path, text, binary, bin_bytes));
 }
 
 void keep_only_importers_of_extension(Assimp::Importer& importer, const std::string& path) {

@@ -13,7 +13,8 @@ namespace tw {
 // (magic "glTF", version 2, length = file size) and chunk layout (a JSON chunk first, at most one
 // BIN chunk right after it, every chunk 4-byte aligned and inside the file); for both .glb and
 // .gltf a JSON object with asset.version "2.x" whose buffers are data URIs, the GLB's BIN chunk
-// or regular files beside it no shorter than their byteLength. Other extensions pass unchecked.
+// or regular files beside it no shorter than their byteLength, every buffer view inside its
+// buffer and every accessor (1..2^31 elements) inside its buffer view. Other extensions pass.
 void check_gltf(const std::string& path, const std::string& lower_extension);
 
 // Unregisters (and frees) every importer of importer that does not claim path's extension,
