@@ -114,7 +114,8 @@ class Mesh:
 
     @classmethod
     def load(cls, path, scale=1.0, clean=True, target_edge=None, **options) -> "Mesh":
-        """Read and clean a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF, ...)."""
+        """Read and clean a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF, ...: the format the
+        extension names; an extension no reader claims is refused)."""
         struct = _mesh_options(dict(options, scale=scale, clean=clean, target_edge=target_edge))
         out = c_void_p()
         lib.tw_mesh_load(os.fsencode(path), byref(struct), byref(out))

@@ -128,8 +128,7 @@ typedef struct tw_mesh_report {
 
 /* Fill mesh options with the defaults above. */
 TW_API void tw_mesh_options_default(tw_mesh_options* options);
-/* Load a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF, ... via assimp; the format is the one the
-   extension names, an extension no reader claims is refused), clean it; options may be NULL. */
+/* Load a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF, ... via assimp), clean it; options may be NULL. */
 TW_API tw_status tw_mesh_load(const char* path, const tw_mesh_options* options, tw_mesh* out);
 /* Create a mesh from nv x 3 vertices and nf x 3 faces (0-based), cleaned like a loaded one. */
 TW_API tw_status tw_mesh_create(const double* vertices, int32_t nv, const int32_t* faces,
