@@ -147,6 +147,11 @@ TEST_F(Hostile, AssimpGetsOnlyFilesOfTheFormatTheirExtensionNames) {
   const std::string fifo_buffer = write_file("fifo.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":12,"uri":"pipe.bin"}]})");
   EXPECT_EQ(tw_mesh_load(fifo_buffer.c_str(), nullptr, &mesh), TW_ERR_IO);
   EXPECT_NE(message().find("FIFO"), std::string::npos) << message();
+  // COLLADA: a letter in an index list made assimp append indices until memory ran out (12 GB
+  // from 917 bytes; regressions/fuzz_mesh/collada_index_list_memory, found by fuzz_mesh_assimp).
+  const std::string dae = write_file("letter.dae", "<?xml version=\"1.0\"?><COLLADA><p>0 2a1</p></COLLADA>");
+  EXPECT_EQ(tw_mesh_load(dae.c_str(), nullptr, &mesh), TW_ERR_PARSE);
+  EXPECT_NE(message().find("letter.dae: COLLADA <p> index list holds 'a'"), std::string::npos) << message();
   const std::string version1 = write_file("v1.gltf", R"({"asset":{"version":"1.0"}})");
   EXPECT_EQ(tw_mesh_load(version1.c_str(), nullptr, &mesh), TW_ERR_PARSE);
   EXPECT_NE(message().find("asset.version is '1.0', not 2.x"), std::string::npos) << message();

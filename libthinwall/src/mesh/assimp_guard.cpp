@@ -4,6 +4,7 @@
 #include <strings.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -174,6 +175,33 @@ void check_gltf(const std::string& path, const std::string& lower_extension) {
   uint64_t bin_bytes = kNoBinChunk;
   const std::string text = binary ? glb_json_chunk(path, bytes, bin_bytes) : bytes;
   check_gltf_ranges(path, check_gltf_document(path, text, binary, bin_bytes));
+}
+
+void check_collada(const std::string& path, const std::string& lower_extension) {
+  if (lower_extension != ".dae") return;
+  const std::string text = read_regular_file(path);
+  // XML 1.0 has no control characters but tab, line feed and carriage return.
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 && c != '\t' && c != '\n' && c != '\r')
+      throw Error(TW_ERR_PARSE, path + ": not a valid COLLADA (XML) file: byte " + std::to_string(i) +
+                                    " is the control character " + std::to_string(c));
+  }
+  // The index lists: assimp's reader neither advances past nor refuses a character that is not
+  // a digit or a space, and appends indices until memory runs out (a 917-byte file took 12 GB).
+  for (const char* name : {"p", "vcount", "v", "h"}) {
+    const std::string open = std::string("<") + name;
+    for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+      const size_t after = at + open.size();
+      if (after >= text.size() || (text[after] != '>' && !std::isspace(static_cast<unsigned char>(text[after])))) continue;
+      const size_t start = text.find('>', after), end = text.find('<', after);
+      if (start == std::string::npos || start > end || text[start - 1] == '/') continue;
+      for (size_t i = start + 1; i < std::min(end, text.size()); ++i)
+        if (!std::isdigit(static_cast<unsigned char>(text[i])) && !std::isspace(static_cast<unsigned char>(text[i])))
+          throw Error(TW_ERR_PARSE, path + ": COLLADA <" + name + "> index list holds '" + text[i] + "' at byte " +
+                                        std::to_string(i) + " (only digits and spaces)");
+    }
+  }
 }
 
 void keep_only_importers_of_extension(Assimp::Importer& importer, const std::string& path) {

@@ -17,6 +17,11 @@ namespace tw {
 // buffer and every accessor (1..2^31 elements) inside its buffer view. Other extensions pass.
 void check_gltf(const std::string& path, const std::string& lower_extension);
 
+// Throws TW_ERR_PARSE naming path when a .dae has a control character (XML has none but tab and
+// line ends) or a character other than digits and spaces in an index list (<p>, <vcount>, <v>,
+// <h>), on which assimp's COLLADA reader appends indices until memory runs out. Others pass.
+void check_collada(const std::string& path, const std::string& lower_extension);
+
 // Unregisters (and frees) every importer of importer that does not claim path's extension,
 // so that assimp never falls back to guessing the format by content (which sent a .glb, .gltf,
 // .xml or unknown extension holding PLY text into assimp's PLY reader, which hangs on it).

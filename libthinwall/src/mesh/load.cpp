@@ -439,6 +439,7 @@ void read_mesh_file(const std::string& path, double scale, Vertices& vertices, F
   const std::string ext = lower_extension(path);
   if (ext == ".stl") check_stl(path, size);
   check_gltf(path, ext);
+  check_collada(path, ext);
   if (ext == ".off") {
     read_off(path, vertices, faces);
   } else if (ext == ".obj") {
