@@ -4,9 +4,11 @@ bottle), with the parallel-jaw planner (Franka hand) on the same map timed in th
 reference (these figures are noisy on a shared machine: the ratio is what counts).
 
 A hand pose counts once it has been moved in to its first touch, backed off, closed finger by
-finger (conservative advancement on FCL distances), collision- and ground-checked and, when every
-finger touches, scored (S_n, S_c, S_h, S_d from the contacts' own compliance blocks, epsilon with
+finger (conservative advancement on distance-field bounds, FCL distances near contact), collision-
+and ground-checked and, when every finger touches, scored (S_n, S_c, S_h, S_d from the contacts' own compliance blocks, epsilon with
 qhull); the shortlist's full-coupling solves are inside the timed plan too. Target >= 500 poses/s.
+With threads=1 the plan runs on the calling thread, so its thread CPU time is printed too: on a
+shared machine the wall time mostly measures the other jobs.
 
     python bench/hands.py [--approaches 48] [--rolls 6] [--threads 1]
 """
@@ -47,10 +49,10 @@ def main() -> int:
     smap = model.stiffness_map(force=10.0)
     hand = thinwall.Hand.from_urdf(args.hand, config=args.config)
 
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.thread_time()
     grasps = thinwall.plan(smap, hand, top=10, approaches=args.approaches, rolls=args.rolls,
                            threads=args.threads)
-    wall = time.perf_counter() - start
+    wall, hand_cpu = time.perf_counter() - start, time.thread_time() - cpu
     p = grasps.provenance
     hand_rate = p["poses"] / wall
     print(f"object    {args.object}: {mesh.face_count} faces, {mesh.vertex_count} vertices")
@@ -58,7 +60,8 @@ def main() -> int:
     print(f"poses     {p['poses']} closed ({p['rejected_start']} not free before closing, "
           f"{p['rejected_contacts']} without every finger touching, {p['rejected_ground']} below ground, "
           f"{p['rejected_collision']} colliding), {p['scored']} scored, {p['coupled']} through the coupling")
-    print(f"hand plan {wall:.3f} s: {hand_rate:,.0f} closed-and-scored hand poses per second (target >= 500)")
+    print(f"hand plan {wall:.3f} s: {hand_rate:,.0f} closed-and-scored hand poses per second (target >= 500); "
+          f"{hand_cpu:.3f} s of this thread's CPU = {p['poses'] / hand_cpu:,.0f} per CPU second")
     if grasps:
         best = grasps[0]
         print(f"best      S_G {best.S_G:.3f}, epsilon {best.epsilon:.4f}, {len(best.contacts)} contacts, "
@@ -66,13 +69,14 @@ def main() -> int:
 
     if Path(args.reference).is_file():
         jaw = thinwall.Gripper.from_urdf(args.reference)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time()
         reference = thinwall.plan(smap, jaw, top=10, threads=args.threads)
-        jaw_wall = time.perf_counter() - start
+        jaw_wall, jaw_cpu = time.perf_counter() - start, time.thread_time() - cpu
         jaw_rate = reference.provenance["poses_checked"] / jaw_wall
         print(f"reference parallel-jaw planner ({jaw.name}) on the same map: "
               f"{reference.provenance['poses_checked']} poses in {jaw_wall:.3f} s = {jaw_rate:,.0f} poses per second")
-        print(f"ratio     hand / parallel-jaw poses per second = {hand_rate / jaw_rate:.3f}")
+        print(f"ratio     hand / parallel-jaw poses per second = {hand_rate / jaw_rate:.4f} (per CPU second "
+              f"{(p['poses'] / hand_cpu) / (reference.provenance['poses_checked'] / jaw_cpu):.4f})")
     return 0
 
 

@@ -1,5 +1,6 @@
 // The object inside test (vertical-ray parity over binned triangles) against the analytic
-// inside of a sphere and a torus-free closed box, and FCL collision of primitives at known gaps.
+// inside of a sphere and a torus-free closed box, FCL collision of primitives at known gaps, and the
+// distance field's lower bounds against exact distances.
 #include <cmath>
 #include <random>
 
@@ -86,4 +87,59 @@ TEST(InternalGripperCollision, BoxElementGapOverlapAndContainment) {
   const auto hit = tw::gripper::collides(gripper, object, root, links);
   EXPECT_TRUE(hit.collides);
   EXPECT_TRUE(hit.inside);
+}
+
+// The distance field's bounds (issue 12, speed) never exceed the exact distance: at 3000 random
+// points around a sphere against the brute-force least point-triangle distance, and for a box
+// element at 500 random poses against FCL's distance (tolerance 1e-9 m for both). The bounds are
+// useful too: beyond 2 cm they average more than 0.3 of the distance.
+TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
+  const auto mesh = sphere(0.05, 12, 24);
+  tw::gripper::ObjectCollision object(mesh);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  double far_ratio = 0;
+  int far = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d p(u(random), u(random), u(random));
+    double exact = INFINITY;
+    for (Eigen::Index t = 0; t < mesh->faces.rows(); ++t)
+      exact = std::min(exact, tw::gripper::point_triangle_distance(p, mesh->vertices.row(mesh->faces(t, 0)),
+                                                                   mesh->vertices.row(mesh->faces(t, 1)),
+                                                                   mesh->vertices.row(mesh->faces(t, 2))));
+    const double bound = object.field().lower_bound(p);
+    ASSERT_LE(bound, exact + 1e-9) << p.transpose();
+    if (exact > 0.02) far_ratio += bound / exact, ++far;
+  }
+  ASSERT_GT(far, 100);
+  EXPECT_GT(far_ratio / far, 0.3) << "mean bound / distance beyond 2 cm";
+  tw::gripper::Model model;
+  tw::gripper::Link link;
+  link.name = "box";
+  tw::gripper::Geometry g;
+  g.shape = tw::gripper::Shape::Box;
+  g.size = Eigen::Vector3d(0.03, 0.01, 0.02);
+  tw::Vertices v(8, 3);
+  for (int i = 0; i < 8; ++i) v.row(i) << (i & 1 ? 0.015 : -0.015), (i & 2 ? 0.005 : -0.005), (i & 4 ? 0.01 : -0.01);
+  tw::Faces f(12, 3);
+  f << 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5;
+  g.vertices = std::make_shared<tw::Vertices>(v);
+  g.faces = std::make_shared<tw::Faces>(f);
+  link.geometry.push_back(g);
+  model.links.push_back(link);
+  tw::gripper::GripperCollision gripper(model);
+  const auto& element = gripper.elements.front();
+  int measured = 0;
+  for (int k = 0; k < 500; ++k) {
+    tw::gripper::Pose placed = tw::gripper::Pose::Identity();
+    placed.linear() = Eigen::Quaterniond(u(random), u(random), u(random), u(random)).normalized().toRotationMatrix();
+    const Eigen::Vector3d direction = Eigen::Vector3d(u(random), u(random), u(random)).normalized();
+    placed.translation() = (0.05 + 0.03 * (k % 50) / 50.0 + 0.012) * direction;
+    const double exact = tw::gripper::element_distance(element, object, placed, nullptr, nullptr, nullptr);
+    if (exact <= 0) continue;
+    ++measured;
+    for (double enough : {0.0005, 0.002, 0.01})
+      ASSERT_LE(tw::gripper::element_lower_bound(element, object, placed, enough), exact + 1e-9) << k;
+  }
+  EXPECT_GT(measured, 300);
 }

@@ -1,7 +1,8 @@
 // Auto-grasp by conservative advancement: a finger's drive advances by the least, over its
 // collision elements, of the element's distance to the object divided by the element's speed
 // bound (the fastest any of its points can move per unit drive), so no step passes through the
-// surface; it stops within the tolerance or at the drive's limit.
+// surface; it stops within the tolerance or at the drive's limit. Elements farther than
+// near_field() by the object's distance field step on its lower bound without an FCL query.
 #include "grasp/closing.hpp"
 
 #include <algorithm>
@@ -74,6 +75,8 @@ std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Fi
 
 }  // namespace
 
+double near_field(const ClosingOptions& options) { return 4 * options.tolerance; }
+
 Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
                    const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options) {
   const auto& model = *hand.model;
@@ -107,6 +110,11 @@ Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& c
         const Pose placed = root * poses[m.element->link] * m.element->origin;
         const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
         if (lower > gap && lower / m.speed > advance) continue;
+        const double bound = gripper::element_lower_bound(*m.element, object, placed, near_field(options));
+        if (bound > near_field(options)) {  // clear of the surface: step on the bound, no FCL query
+          advance = std::min(advance, (bound - 0.5 * options.tolerance) / m.speed);
+          continue;
+        }
         Eigen::Vector3d near_link, near_object;
         int near_face = -1;
         const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);

@@ -41,6 +41,10 @@ struct ClosingOptions {
   int max_steps = 200;      // advancement steps per finger
 };
 
+// Elements whose distance-field bound exceeds this (4 tolerances) advance on the bound alone;
+// nearer ones are measured with FCL.
+double near_field(const ClosingOptions& options);
+
 // A closed hand: drives, joint values, link poses (root frame) and the contacts found.
 struct Closure {
   bool free_at_start = true;          // false: some link touched or lay inside the object before closing

@@ -120,7 +120,8 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
     for (const auto& e : c.collision.elements) {
       const Pose placed = root * links[e.link] * e.origin;
       if (c.object.box().exteriorDistance(placed * e.centre) - e.radius > gap) continue;
-      gap = std::min(gap, gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
+      const double bound = gripper::element_lower_bound(e, c.object, placed, near_field(c.o.closing));
+      gap = std::min(gap, bound > near_field(c.o.closing) ? bound : gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
     }
     if (gap < c.o.closing.tolerance) return s;
     s -= gap - 0.5 * c.o.closing.tolerance;

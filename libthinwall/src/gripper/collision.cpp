@@ -24,6 +24,20 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const Vertices& v, const Fac
   return model;
 }
 
+// Points on every face of a surface (each face split into m^2 similar triangles no longer than
+// spacing: every point of the face lies within spacing of a split vertex) and that radius.
+void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vector<Eigen::Vector3d>& samples,
+                    double& radius) {
+  for (Eigen::Index t = 0; t < f.rows(); ++t) {
+    const Eigen::Vector3d a = v.row(f(t, 0)), b = v.row(f(t, 1)), c = v.row(f(t, 2));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int m = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    radius = std::max(radius, longest / m);
+    for (int i = 0; i <= m; ++i)
+      for (int j = 0; i + j <= m; ++j) samples.push_back(a + (double(i) / m) * (b - a) + (double(j) / m) * (c - a));
+  }
+}
+
 fcl::Transform3d to_fcl(const Pose& p) {
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() = p.linear();
@@ -52,6 +66,15 @@ GripperCollision::GripperCollision(const Model& model) {
       e.radius = 0.5 * (hi - lo).norm();
       e.surface_point = v.row(0).transpose();
       e.points = g.vertices;
+      for (double spacing : {0.012, 0.006, 0.003}) {
+        CollisionElement::Samples level;
+        sample_surface(v, *g.faces, spacing, level.points, level.radius);
+        // Curved primitives: their tessellation lies inside the surface by less than 0.01 r
+        // (cylinder, 24 sides) or 0.08 r (sphere, 8 rings x 16 sectors); the radius grows by more.
+        if (g.shape == Shape::Cylinder) level.radius += 0.02 * g.size.x();
+        if (g.shape == Shape::Sphere) level.radius += 0.1 * g.size.x();
+        e.samples.push_back(std::move(level));
+      }
       elements.push_back(std::move(e));
     }
   }
@@ -85,6 +108,15 @@ ObjectCollision::ObjectCollision(MeshPtr mesh) : mesh_(std::move(mesh)) {
   for (size_t b = 0; b < lists.size(); ++b) bin_offsets_[b + 1] = bin_offsets_[b] + static_cast<int32_t>(lists[b].size());
   bin_faces_.reserve(static_cast<size_t>(bin_offsets_.back()));
   for (const auto& list : lists) bin_faces_.insert(bin_faces_.end(), list.begin(), list.end());
+}
+
+const DistanceField& ObjectCollision::field() const {
+  std::call_once(field_once_, [this] {
+    // 2 mm nodes, coarser for large objects (at most about 4 million nodes); 3 cm around the box.
+    const double volume = (box_.sizes().array() + 0.06).prod();
+    field_ = std::make_unique<DistanceField>(*mesh_, std::max(0.002, std::cbrt(volume / 4e6)), 0.03);
+  });
+  return *field_;
 }
 
 bool ObjectCollision::inside(const Eigen::Vector3d& p) const {
@@ -186,6 +218,22 @@ double element_distance(const CollisionElement& element, const ObjectCollision& 
   if (on_object) *on_object = result.nearest_points[swapped ? 0 : 1];
   if (object_face) *object_face = static_cast<int>(swapped ? result.b1 : result.b2);
   return result.min_distance;
+}
+
+double element_lower_bound(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                           double enough) {
+  const DistanceField& field = object.field();
+  double bound = field.lower_bound(placed * element.centre) - element.radius, coarser = element.radius;
+  for (const auto& level : element.samples) {
+    // Done when the bound suffices, or when a finer level could not gain enough (it gains about
+    // the difference of the radii): the caller measures with FCL then.
+    if (level.points.empty() || bound > enough || bound + coarser - level.radius < enough) break;
+    coarser = level.radius;
+    double nearest = INFINITY;
+    for (const auto& s : level.points) nearest = std::min(nearest, field.lower_bound(placed * s));
+    bound = std::max(bound, nearest - level.radius);
+  }
+  return std::max(bound, 0.0);
 }
 
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,

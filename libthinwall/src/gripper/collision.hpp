@@ -2,10 +2,12 @@
 // the gripper at any opening, including a gripper part lying wholly inside a closed object.
 #pragma once
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include <fcl/fcl.h>
 
+#include "gripper/distance_field.hpp"
 #include "gripper/parallel_jaw.hpp"
 #include "mesh/mesh.hpp"
 
@@ -20,6 +22,12 @@ struct CollisionElement {
   double radius = 0;
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // a point on its surface, element frame
   std::shared_ptr<const Vertices> points;                   // its surface vertices, element frame
+  // Surface points, element frame, coarse to fine: every surface point lies within radius of one.
+  struct Samples {
+    std::vector<Eigen::Vector3d> points;
+    double radius = 0;
+  };
+  std::vector<Samples> samples;
 };
 
 // FCL objects (OBBRSS BVHs for meshes, primitives as themselves) of every non-ignored link.
@@ -38,6 +46,8 @@ class ObjectCollision {
   const Mesh& mesh() const { return *mesh_; }
   const fcl::BVHModel<fcl::OBBRSSd>& bvh() const { return *bvh_; }
   const Eigen::AlignedBox3d& box() const { return box_; }
+  // Lower bounds of the distance to the surface (built on first use, 2 mm grid).
+  const DistanceField& field() const;
 
  private:
   MeshPtr mesh_;
@@ -46,6 +56,8 @@ class ObjectCollision {
   int bins_ = 1;
   Eigen::Vector2d bin_origin_, bin_size_;
   std::vector<int32_t> bin_offsets_, bin_faces_;  // CSR: faces whose xy bounding box meets each bin
+  mutable std::once_flag field_once_;
+  mutable std::unique_ptr<DistanceField> field_;
 };
 
 using ObjectCollisionPtr = std::shared_ptr<const ObjectCollision>;
@@ -73,6 +85,11 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 // overlap), with the nearest points and the object face holding its nearest point.
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
+
+// A lower bound of element_distance from the object's distance field (no FCL query): the field's
+// bound over the element's bounding sphere, then over ever finer samples until one exceeds enough.
+double element_lower_bound(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                           double enough);
 
 // Smallest distance between the gripper and the object (0 when they collide), with the link and
 // the nearest points (object frame) and the object face holding the nearest point when asked.

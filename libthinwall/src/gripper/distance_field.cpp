@@ -1,0 +1,95 @@
+// The field: nodes within kBand spacings of a triangle's box get exact distances (capped at that
+// band: triangles whose grown box misses a node are farther); any surface point's
+// nearest node (at most h sqrt(3)/2 away) is such a node, so a node k chessboard steps from every
+// one of them is at least k h - h sqrt(3)/2 from the surface. A query at p subtracts |p - node|.
+#include "gripper/distance_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tw::gripper {
+namespace {
+constexpr int kBand = 3;  // nodes
+}  // namespace
+
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denominator = 1 / (va + vb + vc);
+  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
+}
+
+DistanceField::DistanceField(const Mesh& mesh, double spacing, double padding) : h_(spacing) {
+  box_ = Eigen::AlignedBox3d(mesh.vertices.colwise().minCoeff().transpose(), mesh.vertices.colwise().maxCoeff().transpose());
+  origin_ = box_.min() - Eigen::Vector3d::Constant(padding);
+  n_ = ((box_.sizes().array() + 2 * padding) / h_).ceil().cast<int>() + 1;
+  const size_t nodes = size_t(n_.x()) * n_.y() * n_.z();
+  auto index = [&](int i, int j, int k) { return (size_t(k) * n_.y() + j) * n_.x() + i; };
+  // Exact distances next to the surface; steps (chessboard distance in nodes) elsewhere.
+  std::vector<double> exact(nodes, INFINITY);
+  for (Eigen::Index t = 0; t < mesh.faces.rows(); ++t) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(t, 0)), b = mesh.vertices.row(mesh.faces(t, 1)),
+                          c = mesh.vertices.row(mesh.faces(t, 2));
+    const Eigen::Array3d lo = (a.cwiseMin(b).cwiseMin(c) - origin_).array() / h_ - kBand,
+                         hi = (a.cwiseMax(b).cwiseMax(c) - origin_).array() / h_ + kBand;
+    const Eigen::Array3i from = lo.ceil().cast<int>().max(0), to = hi.floor().cast<int>().min(n_ - 1);
+    for (int k = from.z(); k <= to.z(); ++k)
+      for (int j = from.y(); j <= to.y(); ++j)
+        for (int i = from.x(); i <= to.x(); ++i) {
+          double& d = exact[index(i, j, k)];
+          d = std::min(d, point_triangle_distance(origin_ + h_ * Eigen::Vector3d(i, j, k), a, b, c));
+        }
+  }
+  std::vector<int> steps(nodes, 0);
+  const int far = n_.maxCoeff();
+  for (size_t v = 0; v < nodes; ++v) steps[v] = std::isfinite(exact[v]) ? 0 : far;
+  for (int pass = 0; pass < 2; ++pass) {  // forward then backward raster sweep over the 26 neighbours
+    const int s = pass == 0 ? 1 : -1;
+    for (int kk = 0; kk < n_.z(); ++kk)
+      for (int jj = 0; jj < n_.y(); ++jj)
+        for (int ii = 0; ii < n_.x(); ++ii) {
+          const int i = s > 0 ? ii : n_.x() - 1 - ii, j = s > 0 ? jj : n_.y() - 1 - jj, k = s > 0 ? kk : n_.z() - 1 - kk;
+          int& here = steps[index(i, j, k)];
+          for (int dk = -1; dk <= 1; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+              for (int di = -1; di <= 1; ++di) {
+                const int ni = i + di, nj = j + dj, nk = k + dk;
+                if (ni < 0 || nj < 0 || nk < 0 || ni >= n_.x() || nj >= n_.y() || nk >= n_.z()) continue;
+                here = std::min(here, steps[index(ni, nj, nk)] + 1);
+              }
+        }
+  }
+  bound_.resize(nodes);
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * h_;
+  // A touched node's exact value covers the triangles that touched it; the others are farther
+  // than the band.
+  const double band = kBand * h_;
+  for (size_t v = 0; v < nodes; ++v)
+    bound_[v] = std::isfinite(exact[v]) ? std::min(exact[v], band) : std::max(band, steps[v] * h_ - half_diagonal);
+}
+
+double DistanceField::lower_bound(const Eigen::Vector3d& p) const {
+  const double outside = box_.exteriorDistance(p);
+  const Eigen::Array3d q = (p - origin_).array() / h_;
+  const Eigen::Array3i node = q.round().cast<int>();
+  if ((node < 0).any() || (node >= n_).any()) return outside;
+  const Eigen::Vector3d at = origin_ + h_ * node.cast<double>().matrix();
+  const double here = bound_[(size_t(node.z()) * n_.y() + node.y()) * n_.x() + node.x()] - (p - at).norm();
+  return std::max({here, outside, 0.0});
+}
+
+}  // namespace tw::gripper
