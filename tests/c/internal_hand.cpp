@@ -13,6 +13,7 @@
 #include "grasp/ferrari_canny.hpp"
 #include "grasp/multi_contact.hpp"
 #include "gripper/hand.hpp"
+#include "internal_mesh_shapes.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -34,6 +35,29 @@ struct Cylinder {
   tw::fem::ModelPtr model;
   tw::fem::StiffnessMapPtr map;
 };
+
+Cylinder with_map(tw::MeshPtr mesh) {
+  Cylinder out;
+  out.mesh = std::move(mesh);
+  tw_model_options o;
+  tw_model_options_default(&o);
+  out.model = tw::fem::build_model(out.mesh, o, nullptr, nullptr);
+  tw_stiffness_options so;
+  tw_stiffness_options_default(&so);
+  out.map = tw::fem::compute_stiffness_map(*out.model, so, nullptr, nullptr);
+  return out;
+}
+
+// A base-clamped ring-stiffened cup (issue 12): R 30 mm at the base, 80 mm tall, wall flared by
+// 0.1 rad, a 3 mm roll at the rim, default material and wall.
+const Cylinder& bead_cup() {
+  static const Cylinder c = [] {
+    auto mesh = std::make_shared<tw::Mesh>(tw_test::bead_cup(0.03, 0.08, 0.1, 0.003, 48, 8, 24, 10));
+    mesh->source = "ring-stiffened cup";
+    return with_map(mesh);
+  }();
+  return c;
+}
 
 const Cylinder& cylinder() {
   static const Cylinder c = [] {
@@ -59,9 +83,9 @@ tw::grasp::SurfacePoint at_vertex(const tw::Mesh& mesh, int32_t v) {
   return p;
 }
 
-// The vertex nearest to the wall point at height z and angle phi (radians) of the cylinder.
-int32_t wall_vertex(const tw::Mesh& mesh, double z, double phi) {
-  const Eigen::Vector3d want(0.03 * std::cos(phi), 0.03 * std::sin(phi), z);
+// The vertex nearest to the wall point at height z, angle phi (radians) and radius r.
+int32_t wall_vertex(const tw::Mesh& mesh, double z, double phi, double r = 0.03) {
+  const Eigen::Vector3d want(r * std::cos(phi), r * std::sin(phi), z);
   int32_t best = 0;
   for (int32_t v = 0; v < mesh.vertex_count(); ++v)
     if ((mesh.vertices.row(v).transpose() - want).norm() < (mesh.vertices.row(best).transpose() - want).norm()) best = v;
@@ -196,15 +220,14 @@ TEST(MultiContact, ThreeContactsEqualADirectSolveUnderTheSameLoadsTo1e8) {
   }
 }
 
-// Three equal loads at 120 degrees: each contact's deflection against an independent solve
-// (tolerance 1e-8 relative), and against the sum of three separate pinches (each contact with its
-// antipode, the two-finger view), which differs by more than 1 % (measured 2.6 %) because the
-// three contacts influence each other without the antipodes' loads.
-TEST(MultiContact, ThreeContactsAt120DegreesDifferFromTheSumOfSeparatePinches) {
-  const auto& c = cylinder();
+// Three equal loads at 120 degrees at height z on a wall of radius r there: each contact's
+// deflection against an independent solve (tolerance 1e-8 relative), and against the sum of three
+// separate pinches (each contact with its antipode, the two-finger view), which must differ by
+// more than 1 % because the three contacts influence each other without the antipodes' loads.
+void three_contacts_against_separate_pinches(const Cylinder& c, double z, double r) {
   const auto& mesh = *c.mesh;
   std::vector<tw::grasp::SurfacePoint> points;
-  for (int i = 0; i < 3; ++i) points.push_back(at_vertex(mesh, wall_vertex(mesh, 0.07, 2 * M_PI * i / 3)));
+  for (int i = 0; i < 3; ++i) points.push_back(at_vertex(mesh, wall_vertex(mesh, z, 2 * M_PI * i / 3, r)));
   const double force = 10;
   const Eigen::VectorXd f = tw::grasp::equal_normal_forces(points, force);
   const auto together = tw::grasp::deform(*c.model, points, f);
@@ -219,12 +242,21 @@ TEST(MultiContact, ThreeContactsAt120DegreesDifferFromTheSumOfSeparatePinches) {
   }
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d want = read_back(direct, points[i]);
-    std::printf("contact %d: three contacts |u| = %.5f mm (independent solve %.5f mm), sum of separate pinches %.5f mm\n",
-                i, 1e3 * together.magnitudes[i], 1e3 * want.norm(), 1e3 * summed[i].norm());
+    std::printf("%s contact %d: three contacts |u| = %.5f mm (independent solve %.5f mm), sum of separate pinches %.5f mm\n",
+                mesh.source.c_str(), i, 1e3 * together.magnitudes[i], 1e3 * want.norm(), 1e3 * summed[i].norm());
     EXPECT_LT((together.displacements.segment<3>(3 * i) - want).norm(), 1e-8 * want.norm());
     EXPECT_GT((together.displacements.segment<3>(3 * i) - summed[i]).norm(), 0.01 * want.norm())
         << "the pinches' antipode loads are not part of the three-contact grasp";
   }
+}
+
+TEST(MultiContact, ThreeContactsAt120DegreesDifferFromTheSumOfSeparatePinches) {
+  three_contacts_against_separate_pinches(cylinder(), 0.07, 0.03);
+}
+
+// The issue's case: the ring-stiffened cup, contacts at 60 mm (radius 30 + 60 tan 0.1 mm).
+TEST(MultiContact, ThreeContactsAt120DegreesOnARingStiffenedCupDifferFromTheSumOfSeparatePinches) {
+  three_contacts_against_separate_pinches(bead_cup(), 0.06, 0.03 + 0.06 * std::tan(0.1));
 }
 
 TEST(FerrariCanny, ZeroWhenNotForceClosedPositiveGrowingWithFrictionAndInvariantUnderRigidMotion) {
