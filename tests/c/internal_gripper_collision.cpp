@@ -39,6 +39,27 @@ tw::MeshPtr sphere(double r, int rings, int sectors) {
   return mesh;
 }
 
+// A one-link gripper: a box of the given size centred on the link frame, its 8 corners and, when
+// asked, its 12 outward triangles.
+tw::gripper::Model box_model(const Eigen::Vector3d& size, bool with_faces) {
+  tw::gripper::Geometry g;
+  g.shape = tw::gripper::Shape::Box;
+  g.size = size;
+  auto v = std::make_shared<tw::Vertices>(8, 3);
+  for (int i = 0; i < 8; ++i)
+    v->row(i) << (i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 0.5 : -0.5) * size.z();
+  auto f = std::make_shared<tw::Faces>(with_faces ? 12 : 0, 3);
+  if (with_faces) *f << 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5;
+  g.vertices = v;
+  g.faces = f;
+  tw::gripper::Link link;
+  link.name = "box";
+  link.geometry.push_back(g);
+  tw::gripper::Model model;
+  model.links.push_back(link);
+  return model;
+}
+
 }  // namespace
 
 // Points farther than the chord error (r (1 - cos(pi / rings)) ~ 0.8 %) from the sphere of r = 0.1
@@ -62,19 +83,7 @@ TEST(InternalGripperCollision, InsideTestMatchesTheSphere) {
 // inside, it collides by the inside test; the distance query gives the 5 mm gap (chord error
 // of the 48-sector sphere: within 0.3 mm).
 TEST(InternalGripperCollision, BoxElementGapOverlapAndContainment) {
-  tw::gripper::Model model;
-  tw::gripper::Link link;
-  link.name = "box";
-  tw::gripper::Geometry g;
-  g.shape = tw::gripper::Shape::Box;
-  g.size = Eigen::Vector3d(0.02, 0.02, 0.02);
-  auto v = std::make_shared<tw::Vertices>(8, 3);
-  for (int i = 0; i < 8; ++i) v->row(i) << (i & 1 ? 0.01 : -0.01), (i & 2 ? 0.01 : -0.01), (i & 4 ? 0.01 : -0.01);
-  g.vertices = v;
-  g.faces = std::make_shared<tw::Faces>(0, 3);
-  link.geometry.push_back(g);
-  model.links.push_back(link);
-  tw::gripper::GripperCollision gripper(model);
+  tw::gripper::GripperCollision gripper(box_model(Eigen::Vector3d(0.02, 0.02, 0.02), false));
   tw::gripper::ObjectCollision object(sphere(0.1, 24, 48));
   const std::vector<tw::gripper::Pose> links = {tw::gripper::Pose::Identity()};
   tw::gripper::Pose root = tw::gripper::Pose::Identity();
@@ -113,21 +122,7 @@ TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
   }
   ASSERT_GT(far, 100);
   EXPECT_GT(far_ratio / far, 0.3) << "mean bound / distance beyond 2 cm";
-  tw::gripper::Model model;
-  tw::gripper::Link link;
-  link.name = "box";
-  tw::gripper::Geometry g;
-  g.shape = tw::gripper::Shape::Box;
-  g.size = Eigen::Vector3d(0.03, 0.01, 0.02);
-  tw::Vertices v(8, 3);
-  for (int i = 0; i < 8; ++i) v.row(i) << (i & 1 ? 0.015 : -0.015), (i & 2 ? 0.005 : -0.005), (i & 4 ? 0.01 : -0.01);
-  tw::Faces f(12, 3);
-  f << 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5;
-  g.vertices = std::make_shared<tw::Vertices>(v);
-  g.faces = std::make_shared<tw::Faces>(f);
-  link.geometry.push_back(g);
-  model.links.push_back(link);
-  tw::gripper::GripperCollision gripper(model);
+  tw::gripper::GripperCollision gripper(box_model(Eigen::Vector3d(0.03, 0.01, 0.02), true));
   const auto& element = gripper.elements.front();
   int measured = 0;
   for (int k = 0; k < 500; ++k) {

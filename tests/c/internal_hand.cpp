@@ -36,6 +36,7 @@ struct Cylinder {
   tw::fem::StiffnessMapPtr map;
 };
 
+// The default model (base-clamped) of a mesh and its stiffness map.
 Cylinder with_map(tw::MeshPtr mesh) {
   Cylinder out;
   out.mesh = std::move(mesh);
@@ -60,17 +61,7 @@ const Cylinder& bead_cup() {
 }
 
 const Cylinder& cylinder() {
-  static const Cylinder c = [] {
-    Cylinder out;
-    out.mesh = tw_test::capped_cylinder(0.03, 0.1, 48, 16, "cylinder");
-    tw_model_options o;
-    tw_model_options_default(&o);
-    out.model = tw::fem::build_model(out.mesh, o, nullptr, nullptr);
-    tw_stiffness_options so;
-    tw_stiffness_options_default(&so);
-    out.map = tw::fem::compute_stiffness_map(*out.model, so, nullptr, nullptr);
-    return out;
-  }();
+  static const Cylinder c = with_map(tw_test::capped_cylinder(0.03, 0.1, 48, 16, "cylinder"));
   return c;
 }
 
