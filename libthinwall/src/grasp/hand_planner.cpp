@@ -129,12 +129,17 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
   return NAN;
 }
 
-// Closes and scores one pre-grasp; false when it is rejected (counted in stats).
-bool evaluate(const Context& c, const Candidate& k, HandGrasp& g, HandPlanStats& stats) {
+// The first touch of a candidate's direction, roll and spread (shared by its back-offs).
+double first_touch(const Context& c, const Candidate& k) {
+  const auto open = c.hand.model->link_poses(c.hand.joint_values(k.spread, {}));
+  return first_touch(c, orientation(c.hand, k.direction, k.roll), open, k.direction);
+}
+
+// Closes and scores one pre-grasp backed off from its first touch (NaN: none); false when it is
+// rejected (counted in stats).
+bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, HandPlanStats& stats) {
   ++stats.poses;
   const Eigen::Matrix3d rotation = orientation(c.hand, k.direction, k.roll);
-  const auto open = c.hand.model->link_poses(c.hand.joint_values(k.spread, {}));
-  const double touch = first_touch(c, rotation, open, k.direction);
   if (!std::isfinite(touch)) {
     ++stats.rejected_start;
     return false;
@@ -281,11 +286,16 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   std::vector<HandGrasp> slots(candidates.size());
   std::vector<char> kept(candidates.size(), 0);
   std::vector<HandPlanStats> counts(candidates.size());
-  const size_t batch = 256;
-  for (size_t begin = 0; begin < candidates.size(); begin += batch) {
-    const size_t end = std::min(candidates.size(), begin + batch);
-    parallel_for(begin, end, o.threads, [&](size_t i) { kept[i] = evaluate(c, candidates[i], slots[i], counts[i]); });
-    report_progress(progress, user, 0.9 * double(end) / double(candidates.size()), "hand: closing");
+  // Candidates come in groups of the back-offs of one direction, roll and spread (consecutive).
+  const size_t depths = c.backoffs.size(), groups = candidates.size() / depths, batch = 64;
+  for (size_t begin = 0; begin < groups; begin += batch) {
+    const size_t end = std::min(groups, begin + batch);
+    parallel_for(begin, end, o.threads, [&](size_t group) {
+      const double touch = first_touch(c, candidates[group * depths]);
+      for (size_t i = group * depths; i < (group + 1) * depths; ++i)
+        kept[i] = evaluate(c, candidates[i], touch, slots[i], counts[i]);
+    });
+    report_progress(progress, user, 0.9 * double(end) / double(groups), "hand: closing");
   }
   std::vector<HandGrasp> scored;
   for (size_t i = 0; i < candidates.size(); ++i) {
