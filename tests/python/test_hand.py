@@ -122,6 +122,29 @@ def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barre
 
 
 @needs_assets
+def test_palm_contact_power_grasp_only_when_the_option_allows_it(barrett):
+    """A thin rod (10 mm radius) approached side-on: at the first touch (the back-off the option
+    adds) the open fingers straddle it and the palm lies on it; the closed grasp keeps three finger
+    contacts and adds the palm's, within 1 mm of the surface. Without the option no palm contact."""
+    mesh, thickness = shapes.cylinder(radius=0.01, height=0.12, resolution=32)
+    smap = thinwall.Model(mesh, material="pp", thickness=thickness).stiffness_map(force=10.0)
+    sampling = dict(approaches=1, rolls=6, spreads=1, depths=1, top=0, seed=2)
+    power = thinwall.plan(smap, barrett, palm_contact=True, **sampling)
+    with_palm = [g for g in power if any(c["finger"] == "palm" for c in g.contacts)]
+    assert with_palm, "no grasp with the palm touching"
+    check_grasps(with_palm, barrett, smap.mesh, len(with_palm))
+    palm_links = set(barrett.description["palm_links"])
+    for g in with_palm:
+        palm = [c for c in g.contacts if c["finger"] == "palm"]
+        assert len(palm) == 1 and palm[0]["link"] in palm_links
+        assert barrett.distance(smap.mesh, g.pose, g.joints, link=palm[0]["link"]) < 1e-3
+        assert len(g.deflections) == 4 and g.coupling.shape == (4, 4)
+    assert power.provenance["options"]["palm_contact"] is True
+    plain = thinwall.plan(smap, barrett, palm_contact=False, **sampling)
+    assert not any(c["finger"] == "palm" for g in plain for c in g.contacts)
+
+
+@needs_assets
 def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     mesh = thinwall.Mesh.load(ASSETS / "objects/ycb_021_bleach_cleanser/nontextured.stl", target_edge=0.006)
     smap = thinwall.Model(mesh, material="hdpe", thickness=1.0e-3).stiffness_map(force=10.0)
