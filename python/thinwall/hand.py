@@ -178,6 +178,12 @@ class HandGrasp:
         """(k, 3) contact forces (N)."""
         return np.array([c["force"] for c in self.contacts])
 
+    @property
+    def least_forces(self):
+        """With ``forces="least"``: the least forces holding the weight (dict: mass, forces k x 3,
+        displacements k x 3, deflections, deformation; or mass and ``infeasible``), else None."""
+        return self.record.get("least_forces")
+
 
 class HandGrasps(list):
     """Hand grasps best first, with ``provenance``."""
@@ -231,13 +237,19 @@ _COUNTS = ("approaches", "rolls", "spreads", "depths", "min_contacts", "cone_edg
 
 def plan_hand(smap, hand: Hand, model=None, force=10.0, friction=0.5, epsilon_weight=0.0,
               palm_contact=False, seed=1, ground=True, nms_angle_deg=30.0, progress=False,
-              **options) -> HandGrasps:
+              forces="equal", mass=0.2, **options) -> HandGrasps:
     """Hand grasps on a stiffness map, best first: sampled approaches x rolls x spreads x
     depths, each closed, collision-checked and scored (S_G with u = C f from ``model``'s
     coupling, default :func:`model_of` the map; Ferrari-Canny epsilon with ``friction``).
-    Other keywords: approaches, rolls, spreads, depths, clearance, standoff, tolerance,
-    min_contacts, cone_edges, top, shortlist, threads, nms_distance, and the score weights."""
+    ``forces="least"`` adds to each grasp the least forces holding ``mass`` (kg) inside the
+    friction cones and their deformation (:attr:`HandGrasp.least_forces`; the ranking stays on
+    the equal normal forces F_G). Other keywords: approaches, rolls, spreads, depths, clearance,
+    standoff, tolerance, min_contacts, cone_edges, top, shortlist, threads, nms_distance, and
+    the score weights."""
+    if forces not in ("equal", "least"):
+        raise ValueError(f"forces = {forces!r} must be 'equal' or 'least'")
     model = model_of(smap) if model is None else model
+    up = options.get("up", (0.0, 0.0, 1.0))
     struct = _abi.options(_abi.HandPlanOptions, lib.tw_hand_plan_options_default)
     score_keys = {k: options.pop(k) for k in list(options) if k not in _LENGTHS + _COUNTS}
     struct.scores = score_options(force, **score_keys)
@@ -262,7 +274,32 @@ def plan_hand(smap, hand: Hand, model=None, force=10.0, friction=0.5, epsilon_we
     text = c_char_p()
     lib.tw_hand_grasp_set_json(handle.pointer, byref(text))
     result = json.loads(text.value.decode())
-    return HandGrasps([_grasp(r) for r in result["grasps"]], result["provenance"])
+    grasps = HandGrasps([_grasp(r) for r in result["grasps"]], result["provenance"])
+    if forces == "least":
+        _add_least_forces(smap.mesh, model, grasps, mass, friction, struct.cone_edges, up)
+    return grasps
+
+
+def _add_least_forces(mesh, model, grasps, mass, friction, cone_edges, up) -> None:
+    """Each grasp's record gets the least forces holding mass (about the surface's area
+    centroid, as epsilon) and u = G f under them; the provenance says so."""
+    areas = np.asarray(mesh.areas)
+    centroid = areas @ np.asarray(mesh.vertices) / areas.sum()
+    for g in grasps:
+        entry = {"mass": float(mass)}
+        try:
+            f = least_forces([c["point"] for c in g.contacts], [c["normal"] for c in g.contacts], centroid,
+                             mass=mass, friction=friction, cone_edges=cone_edges, up=up)
+        except ValueError as error:
+            entry["infeasible"] = str(error)
+        else:
+            u = deformation_under(model, g, f)
+            deflections = np.linalg.norm(u, axis=1)
+            entry.update(forces=f.tolist(), displacements=u.tolist(), deflections=deflections.tolist(),
+                         deformation=float(deflections.max()))
+        g.record["least_forces"] = entry
+    grasps.provenance["least_forces"] = {"mass": float(mass), "friction": float(friction),
+                                         "centre": centroid.tolist(), "solver": "scipy.optimize.linprog (HiGHS)"}
 
 
 def ferrari_canny(points, normals, friction=0.5, cone_edges=8, centre=(0.0, 0.0, 0.0),

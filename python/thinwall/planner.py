@@ -34,8 +34,8 @@ def plan(smap, gripper: Gripper, contact=None, force=10.0, top=20, approaches=No
     if isinstance(gripper, Hand):
         if approaches is not None:
             options["approaches"] = approaches
-        return plan_hand(smap, gripper, force=force, top=top, seed=seed, threads=threads, ground=ground,
-                         **options)
+        return plan_hand(smap, gripper, model=model, force=force, top=top, seed=seed, threads=threads,
+                         ground=ground, **options)
     struct = _abi.options(_abi.PlanOptions, lib.tw_plan_options_default)
     struct.rank = rank_options(force, gripper.width_range[1], top, **options)
     struct.approaches = 8 if approaches is None else int(approaches)

@@ -113,8 +113,16 @@ def check_grasps(grasps, hand, mesh, count):
 @needs_assets
 def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barrett, cup_map):
     sampling = dict(approaches=12, rolls=3, spreads=2, depths=1)
-    a = thinwall.plan(cup_map, barrett, top=5, seed=2, **sampling)
+    a = thinwall.plan(cup_map, barrett, top=5, seed=2, forces="least", mass=0.1, **sampling)
     check_grasps(a, barrett, cup_map.mesh, 3)
+    model = thinwall.hand.model_of(cup_map)
+    held = [g for g in a if "forces" in g.least_forces]
+    assert held and a.provenance["least_forces"]["mass"] == 0.1
+    for g in held:  # the weight is held (LP to 1e-7 N) and u = G f under those forces
+        f = np.array(g.least_forces["forces"])
+        assert np.allclose(f.sum(axis=0), [0, 0, 0.1 * 9.80665], atol=1e-7)
+        u = thinwall.hand.deformation_under(model, g, f)
+        assert np.allclose(g.least_forces["deflections"], np.linalg.norm(u, axis=1), rtol=1e-12, atol=0)
     b = thinwall.plan(cup_map, barrett, top=5, seed=2, threads=1, **sampling)
     assert [g.S_G for g in a] == [g.S_G for g in b]
     assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
@@ -152,9 +160,11 @@ def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     smap.save(path)
     out, png = tmp_path / "grasps.json", tmp_path / "hand.png"
     assert main(["rank", str(path), "--gripper", str(BARRETT), "--gripper-config", str(CONFIG), "--top", "5",
-                 "--approaches", "6",
+                 "--approaches", "6", "--forces", "least",
                  "--json", str(out), "--png", str(png)]) == 0
     data = json.loads(out.read_text())
+    assert data["provenance"]["least_forces"]["mass"] == 0.2
+    assert all("least_forces" in r for r in data["grasps"])
     assert png.stat().st_size > 10000
     grasps = [thinwall.hand._grasp(r) for r in data["grasps"]]
     check_grasps(grasps, barrett, smap.mesh, 3)

@@ -38,7 +38,7 @@ def rank_gripper(args, smap, keywords):
                          nms_distance=parse_quantity(args.nms_distance, "length"),
                          nms_angle_deg=args.nms_angle, friction=args.friction,
                          epsilon_weight=args.epsilon_weight, palm_contact=args.palm_contact,
-                         **keywords)
+                         forces=args.forces, mass=args.mass, **keywords)
     args.loaded_gripper = gripper
     return plan(smap, gripper, contact=args.contact, top=args.top, approaches=args.approaches,
                 seed=args.seed, ground=not args.no_ground, nms_distance=parse_quantity(args.nms_distance, "length"),
@@ -90,6 +90,10 @@ def register(subparsers) -> None:
                         help="hands: rank by S_G * epsilon^w (default 0: S_G alone)")
     parser.add_argument("--palm-contact", action="store_true",
                         help="hands: the palm may touch too (a power grasp)")
+    parser.add_argument("--forces", choices=("equal", "least"), default="equal",
+                        help="hands: 'least' adds the least forces holding --mass inside the "
+                             "friction cones (LP, scipy) and their deformation to each grasp "
+                             "(default equal: F_G along each normal only)")
     add_score_arguments(parser)
     parser.add_argument("--json", metavar="OUT.json", help="write the grasps and provenance")
     parser.add_argument("--png", metavar="FIG.png", help="write the figure with the grasps")
