@@ -356,7 +356,12 @@ def least_forces(points, normals, centre, mass=0.2, friction=0.5, cone_edges=8,
 
 def deformation_under(model, grasp: HandGrasp, forces) -> np.ndarray:
     """Each contact's displacement (k x 3, m) under forces (k x 3, N): u = G f through the
-    model's coupling, at the grasp's contact points."""
+    model's coupling, at the grasp's contact points. Not for a mid-surface model (ValueError):
+    the contacts name vertices of the user's mesh, the coupling takes the model's."""
+    if model.info.get("surface") == "midsurface":
+        raise ValueError("deformation_under: the model lives on a mid-surface and the grasp's contacts "
+                         "on the user's mesh; the planner's own deflections (forces='equal') are "
+                         "the coupled ones")
     vertices = [c["vertices"] for c in grasp.contacts]
     weights = [c["weights"] for c in grasp.contacts]
     return contact_deformation(model, vertices, weights, forces)

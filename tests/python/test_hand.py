@@ -153,6 +153,26 @@ def test_palm_contact_power_grasp_only_when_the_option_allows_it(barrett):
 
 
 @needs_assets
+def test_barrett_on_a_solid_wall_cup_modelled_as_its_mid_surface(barrett):
+    """Issue 15's solid-wall scans: a 2 mm-wall closed cup is modelled on its mid-surface, and the
+    hand plans on the cup's outer face (the map's mesh) with the coupling through the vertices
+    beneath the contacts; no contact lies on an inner-face or lip vertex."""
+    mesh, _ = shapes.cup(resolution=48, wall=0.002)
+    model = thinwall.Model(mesh, material="pp", thickness=4e-4)
+    assert model.info["surface"] == "midsurface"
+    smap = model.stiffness_map(force=10.0)
+    grasps = thinwall.plan(smap, barrett, top=5, seed=2, approaches=12, rolls=3, spreads=2, depths=1)
+    check_grasps(grasps, barrett, smap.mesh, 3)
+    inner = smap.flags & thinwall.stiffness_map.INNER
+    for g in grasps[:3]:
+        for c in g.contacts:
+            assert not any(inner[v] and w > 0 for v, w in zip(c["vertices"], c["weights"])), c
+        assert 1e-4 < g.deformation < 2e-2
+    with pytest.raises(ValueError, match="mid-surface"):
+        thinwall.hand.deformation_under(model, grasps[0], grasps[0].forces)
+
+
+@needs_assets
 def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     mesh = thinwall.Mesh.load(ASSETS / "objects/ycb_021_bleach_cleanser/nontextured.stl", target_edge=0.006)
     smap = thinwall.Model(mesh, material="hdpe", thickness=1.0e-3).stiffness_map(force=10.0)

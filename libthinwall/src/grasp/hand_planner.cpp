@@ -244,11 +244,14 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
                        const gripper::GripperCollision& collision, const HandPlanOptions& o, tw_progress_fn progress,
                        void* user) {
   validate(o, "tw_hand_plan");
-  if (!map.mesh || map.mesh->hash != model.mesh->hash || map.compliance.size() != 9 * size_t(model.mesh->vertex_count()))
+  // A mid-surface model (issue 15) plans on the mesh the user gave, the map's; the coupling reaches
+  // the model through the vertices beneath the contacts.
+  const MeshPtr& on = model.transfer ? model.transfer->user_mesh : model.mesh;
+  if (!map.mesh || map.mesh->hash != on->hash || map.compliance.size() != 9 * size_t(on->vertex_count()))
     throw Error(TW_ERR_INVALID_ARGUMENT, "tw_hand_plan: the stiffness map does not live on the model's mesh");
   report_progress(progress, user, 0.0, "hand: features");
-  const Mesh& mesh = *model.mesh;
-  const auto object = gripper::object_collision(model.mesh);
+  const Mesh& mesh = *on;
+  const auto object = gripper::object_collision(on);
   Context c{model, map, mesh, hand, collision, *object, o, score::surface_features(mesh, o.scores), {}, {}, {}, 0, 0, -INFINITY, 0, 0, {}};
   c.up = Eigen::Vector3d(o.scores.up[0], o.scores.up[1], o.scores.up[2]).normalized();
   c.centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
@@ -315,9 +318,10 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   const int32_t shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
   std::vector<HandGrasp> coupled;
   for (size_t i : suppress(scored, o, shortlist)) {
-    HandGrasp g = std::move(scored[i]);
     std::vector<SurfacePoint> points;
-    for (const auto& contact : g.contacts) points.push_back(contact.surface);
+    for (const auto& contact : scored[i].contacts) points.push_back(contact.surface);
+    if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
+    HandGrasp g = std::move(scored[i]);
     g.deformation = deform(model, points, equal_normal_forces(points, o.scores.force));
     score(c, g, g.deformation.largest);
     coupled.push_back(std::move(g));

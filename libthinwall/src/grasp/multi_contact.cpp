@@ -32,6 +32,19 @@ Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<Su
   return out;
 }
 
+bool onto_model_vertices(const fem::Model& model, std::vector<SurfacePoint>& points) {
+  if (!model.transfer) return true;
+  for (auto& p : points) {
+    for (int a = 0; a < 3; ++a) {
+      p.vertices[a] = model.transfer->anchor[p.vertices[a]];
+      if (p.vertices[a] < 0) p.weights[a] = 0, p.vertices[a] = 0;
+    }
+    if (!(p.weights.sum() > 0)) return false;
+    p.weights /= p.weights.sum();
+  }
+  return true;
+}
+
 ContactDeformation deform(const fem::Model& model, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces) {
   ContactDeformation out;
   const int k = static_cast<int>(points.size());

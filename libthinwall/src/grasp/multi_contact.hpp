@@ -11,6 +11,11 @@
 
 namespace tw::grasp {
 
+// Re-expresses surface points of the map's mesh on the model's vertices: unchanged for a model on
+// that mesh; on a mid-surface model each vertex becomes the one beneath it (weights of vertices
+// with none, inner faces and lips, are dropped). False when a point keeps no weight.
+bool onto_model_vertices(const fem::Model& model, std::vector<SurfacePoint>& points);
+
 // The 3k x 3k compliance (m/N) between the surface points.
 Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points);
 
