@@ -113,12 +113,63 @@ def check_grasps(grasps, hand, mesh, count):
 @needs_assets
 def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barrett, cup_map):
     sampling = dict(approaches=12, rolls=3, spreads=2, depths=1)
-    a = thinwall.plan(cup_map, barrett, top=5, seed=2, **sampling)
+    a = thinwall.plan(cup_map, barrett, top=5, seed=2, forces="least", mass=0.1, **sampling)
     check_grasps(a, barrett, cup_map.mesh, 3)
+    model = thinwall.hand.model_of(cup_map)
+    held = [g for g in a if "forces" in g.least_forces]
+    assert held and a.provenance["least_forces"]["mass"] == 0.1
+    for g in held:  # the weight is held (LP to 1e-7 N) and u = G f under those forces
+        f = np.array(g.least_forces["forces"])
+        assert np.allclose(f.sum(axis=0), [0, 0, 0.1 * 9.80665], atol=1e-7)
+        u = thinwall.hand.deformation_under(model, g, f)
+        assert np.allclose(g.least_forces["deflections"], np.linalg.norm(u, axis=1), rtol=1e-12, atol=0)
     b = thinwall.plan(cup_map, barrett, top=5, seed=2, threads=1, **sampling)
     assert [g.S_G for g in a] == [g.S_G for g in b]
     assert all(np.array_equal(x.pose, y.pose) for x, y in zip(a, b))
     assert a.provenance["planner"] == "hand" and a.provenance["coupled"] > 0
+
+
+@needs_assets
+def test_palm_contact_power_grasp_only_when_the_option_allows_it(barrett):
+    """A thin rod (10 mm radius) approached side-on: at the first touch (the back-off the option
+    adds) the open fingers straddle it and the palm lies on it; the closed grasp keeps three finger
+    contacts and adds the palm's, within 1 mm of the surface. Without the option no palm contact."""
+    mesh, thickness = shapes.cylinder(radius=0.01, height=0.12, resolution=32)
+    smap = thinwall.Model(mesh, material="pp", thickness=thickness).stiffness_map(force=10.0)
+    sampling = dict(approaches=1, rolls=6, spreads=1, depths=1, top=0, seed=2)
+    power = thinwall.plan(smap, barrett, palm_contact=True, **sampling)
+    with_palm = [g for g in power if any(c["finger"] == "palm" for c in g.contacts)]
+    assert with_palm, "no grasp with the palm touching"
+    check_grasps(with_palm, barrett, smap.mesh, len(with_palm))
+    palm_links = set(barrett.description["palm_links"])
+    for g in with_palm:
+        palm = [c for c in g.contacts if c["finger"] == "palm"]
+        assert len(palm) == 1 and palm[0]["link"] in palm_links
+        assert barrett.distance(smap.mesh, g.pose, g.joints, link=palm[0]["link"]) < 1e-3
+        assert len(g.deflections) == 4 and g.coupling.shape == (4, 4)
+    assert power.provenance["options"]["palm_contact"] is True
+    plain = thinwall.plan(smap, barrett, palm_contact=False, **sampling)
+    assert not any(c["finger"] == "palm" for g in plain for c in g.contacts)
+
+
+@needs_assets
+def test_barrett_on_a_solid_wall_cup_modelled_as_its_mid_surface(barrett):
+    """Issue 15's solid-wall scans: a 2 mm-wall closed cup is modelled on its mid-surface, and the
+    hand plans on the cup's outer face (the map's mesh) with the coupling through the vertices
+    beneath the contacts; no contact lies on an inner-face or lip vertex."""
+    mesh, _ = shapes.cup(resolution=48, wall=0.002)
+    model = thinwall.Model(mesh, material="pp", thickness=4e-4)
+    assert model.info["surface"] == "midsurface"
+    smap = model.stiffness_map(force=10.0)
+    grasps = thinwall.plan(smap, barrett, top=5, seed=2, approaches=12, rolls=3, spreads=2, depths=1)
+    check_grasps(grasps, barrett, smap.mesh, 3)
+    inner = smap.flags & thinwall.stiffness_map.INNER
+    for g in grasps[:3]:
+        for c in g.contacts:
+            assert not any(inner[v] and w > 0 for v, w in zip(c["vertices"], c["weights"])), c
+        assert 1e-4 < g.deformation < 2e-2
+    with pytest.raises(ValueError, match="mid-surface"):
+        thinwall.hand.deformation_under(model, grasps[0], grasps[0].forces)
 
 
 @needs_assets
@@ -129,9 +180,11 @@ def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     smap.save(path)
     out, png = tmp_path / "grasps.json", tmp_path / "hand.png"
     assert main(["rank", str(path), "--gripper", str(BARRETT), "--gripper-config", str(CONFIG), "--top", "5",
-                 "--approaches", "6",
+                 "--approaches", "6", "--forces", "least",
                  "--json", str(out), "--png", str(png)]) == 0
     data = json.loads(out.read_text())
+    assert data["provenance"]["least_forces"]["mass"] == 0.2
+    assert all("least_forces" in r for r in data["grasps"])
     assert png.stat().st_size > 10000
     grasps = [thinwall.hand._grasp(r) for r in data["grasps"]]
     check_grasps(grasps, barrett, smap.mesh, 3)
