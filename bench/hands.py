@@ -72,11 +72,11 @@ def main() -> int:
         start, cpu = time.perf_counter(), time.thread_time()
         reference = thinwall.plan(smap, jaw, top=10, threads=args.threads)
         jaw_wall, jaw_cpu = time.perf_counter() - start, time.thread_time() - cpu
-        jaw_rate = reference.provenance["poses_checked"] / jaw_wall
-        print(f"reference parallel-jaw planner ({jaw.name}) on the same map: "
-              f"{reference.provenance['poses_checked']} poses in {jaw_wall:.3f} s = {jaw_rate:,.0f} poses per second")
-        print(f"ratio     hand / parallel-jaw poses per second = {hand_rate / jaw_rate:.4f} (per CPU second "
-              f"{(p['poses'] / hand_cpu) / (reference.provenance['poses_checked'] / jaw_cpu):.4f})")
+        jaw_poses = reference.provenance["poses_checked"]
+        jaw_rate, per_cpu = jaw_poses / jaw_wall, (p["poses"] / hand_cpu) / (jaw_poses / jaw_cpu)
+        print(f"reference parallel-jaw planner ({jaw.name}) on the same map: {jaw_poses} poses in "
+              f"{jaw_wall:.3f} s = {jaw_rate:,.0f} poses per second\nratio     hand / parallel-jaw poses "
+              f"per second = {hand_rate / jaw_rate:.4f} (per CPU second {per_cpu:.4f})")
     return 0
 
 
