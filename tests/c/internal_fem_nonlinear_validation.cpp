@@ -140,4 +140,39 @@ TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Pe
   EXPECT_GT(pts.back().load, pts[bottom].load);
 }
 
+TEST(NonlinearValidation, Hemisphere18DegreeHole16x16AtPmaxWithin4Percent_validation) {
+  // Sze §3.4, Table 5a: R 10, h 0.04, E 6.825e7, nu 0.3, alternating radial point forces with
+  // P_max = 400; at P_max V_A = 4.067 (A pulled out along +y) and -U_B = 8.178 (B pushed in
+  // along -x). Quarter model (the symmetry planes of tw_bench::pinched_hemisphere); each load
+  // point lies on a symmetry plane, so the quarter carries half of it: P/2 at A and at B.
+  const int n = 16;
+  tw_bench::ShellProblem p = tw_bench::pinched_hemisphere(n);
+  const double p_max = 400;
+  std::fill(p.load.begin(), p.load.end(), 0.0);
+  const int32_t b = p.at(0, 0), a = p.at(0, n);
+  p.force(0, 0, {-p_max / 2, 0, 0});
+  p.force(0, n, {0, p_max / 2, 0});
+  PathOptions o;
+  o.control = PathControl::load;
+  o.first_increment = 0.01;
+  o.stations = {0.25, 0.5, 1.0};
+  o.max_growth = 10.0;
+  o.max_steps = 300;
+  o.desired_iterations = 6;
+  o.tolerance = 1e-6;
+  const Solved s = follow(p, o);
+  std::printf("  %zu points, %d factorizations, %d cut-backs\n", s.path.points.size(), s.path.factorizations,
+              s.path.cutbacks);
+  ASSERT_TRUE(s.path.completed);
+  for (const auto& point : s.path.points)
+    if (point.load == 0.25 || point.load == 0.5 || point.load == 1.0)
+      std::printf("  P/P_max %.2f: V_A %.4f, -U_B %.4f\n", point.load, point.state.displacement[a].y(),
+                  -point.state.displacement[b].x());
+  const tw::fem::ShellState& end = s.path.points.back().state;
+  std::printf("  at P_max: V_A %.4f (ref 4.067), -U_B %.4f (ref 8.178)\n", end.displacement[a].y(),
+              -end.displacement[b].x());
+  EXPECT_NEAR(end.displacement[a].y(), 4.067, 0.04 * 4.067);
+  EXPECT_NEAR(-end.displacement[b].x(), 8.178, 0.04 * 8.178);
+}
+
 }  // namespace
