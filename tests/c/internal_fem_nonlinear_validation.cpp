@@ -2,6 +2,7 @@
 // for geometric nonlinear analysis of shells", Finite Elements in Analysis and Design 40,
 // 1551-1569, with the EICR shell (fem/corotational.hpp) and the path follower
 // (fem/path_following.hpp). Each test states the reference and its tolerance.
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -173,6 +174,96 @@ TEST(NonlinearValidation, Hemisphere18DegreeHole16x16AtPmaxWithin4Percent_valida
               -end.displacement[b].x());
   EXPECT_NEAR(end.displacement[a].y(), 4.067, 0.04 * 4.067);
   EXPECT_NEAR(-end.displacement[b].x(), 8.178, 0.04 * 8.178);
+}
+
+// Tip angle and tip position (x, w) of the inextensible elastica EI theta'' = -F cos(theta - beta)
+// clamped at s = 0 and loaded at s = L by a force F normal to the direction beta (beta = 0: a
+// dead force along +w; beta = theta_tip: a follower force normal to the tip), by RK4 on
+// (theta, theta') from the tip, theta(L) = tip, theta'(L) = 0, the tip angle found by bisection.
+struct Elastica { double tip_angle, x, w; };
+Elastica elastica_tip(double force, double ei, double length, bool follower) {
+  const int steps = 4000;
+  const double h = length / steps;
+  auto shoot = [&](double tip, Elastica& e) {  // theta(0) for a tip angle
+    const double beta = follower ? tip : 0.0;
+    auto rhs = [&](double th, double dth) { return std::array<double, 2>{dth, -force / ei * std::cos(th - beta)}; };
+    double th = tip, dth = 0, x = 0, w = 0;
+    for (int i = 0; i < steps; ++i) {  // backwards in s: d/d(-s)
+      x += h * std::cos(th);  // midpoint-free quadrature is fine at 4000 steps
+      w += h * std::sin(th);
+      const auto k1 = rhs(th, dth);
+      const auto k2 = rhs(th - h / 2 * k1[0], dth - h / 2 * k1[1]);
+      const auto k3 = rhs(th - h / 2 * k2[0], dth - h / 2 * k2[1]);
+      const auto k4 = rhs(th - h * k3[0], dth - h * k3[1]);
+      th -= h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]);
+      dth -= h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
+    }
+    e = {tip, x, w};
+    return th;
+  };
+  double lo = 0, hi = 3.0;  // theta(0) rises with the tip angle on this bracket
+  Elastica e{};
+  for (int i = 0; i < 100; ++i) {
+    const double mid = (lo + hi) / 2;
+    (shoot(mid, e) > 0 ? hi : lo) = mid;
+  }
+  shoot((lo + hi) / 2, e);
+  return e;
+}
+
+TEST(NonlinearValidation, CantileverFollowerTipForce16x1TipWithin2PercentOfLengthOfTheElastica_validation) {
+  // A follower force (normal to the tip, the path's follower_load) against the same force held
+  // in its first direction, on the strip of Sze §3.2 (L 12, b 1, h 0.1, E 1.2e6, nu 0) at
+  // F L^2 / EI = 3; references: the elastica of each load (elastica_tip, RK4). Tolerance 2 % of L.
+  const double length = 12, width = 1, h = 0.1, e = 1.2e6, ei = e * width * h * h * h / 12;
+  const double force = 3 * ei / (length * length);
+  for (bool follower : {false, true}) {
+    tw_bench::ShellProblem p = strip(16, 1, length, width);
+    p.thickness = h;
+    p.material = {e, 0.0};
+    std::vector<int32_t> tip;
+    for (int v = 0; v < p.vertices.rows(); ++v) {
+      if (p.vertices(v, 0) == 0)
+        for (int d = 0; d < 6; ++d) p.fixed[6 * v + d] = 1;
+      if (p.vertices(v, 0) == length) {
+        tip.push_back(v);
+        p.load[6 * v + 2] = force / 2;
+      }
+    }
+    PathOptions o;
+    o.control = PathControl::load;
+    o.first_increment = 0.1;
+    o.stations = {1.0};
+    o.max_growth = 1.0;
+    o.max_steps = 100;
+    o.max_iterations = 40;  // the follower's load stiffness is not in the tangent: linear convergence
+    o.tolerance = 1e-6;
+    tw::fem::NonlinearShell* shell = nullptr;
+    if (follower)
+      o.follower_load = [&](const tw::fem::ShellState& s) {
+        std::vector<double> full(6 * s.displacement.size(), 0.0);
+        for (int32_t v : tip) {
+          const Eigen::Vector3d f = s.rotation[v] * Eigen::Vector3d(0, 0, force / 2);
+          for (int d = 0; d < 3; ++d) full[6 * v + d] = f[d];
+        }
+        return tw::fem::reduce_load(shell->dofs(), full);
+      };
+    Solved s;
+    const int32_t nv = static_cast<int32_t>(p.vertices.rows());
+    s.shell = std::make_unique<tw::fem::NonlinearShell>(p.vertices, p.faces, std::vector<double>(nv, p.thickness),
+                                                         p.material, tw::fem::number_dofs(nv, p.fixed), 0);
+    shell = s.shell.get();
+    s.path = tw::fem::follow_path(*s.shell, tw::fem::reduce_load(s.shell->dofs(), p.load), o);
+    for (const std::string& note : s.path.notes) std::printf("  note: %s\n", note.c_str());
+    ASSERT_TRUE(s.path.completed);
+    const Elastica ref = elastica_tip(force, ei, length, follower);
+    const Eigen::Vector3d u = s.path.points.back().state.displacement[tip[0]];
+    std::printf("  %s force: tip -U %.4f (elastica %.4f), W %.4f (elastica %.4f), tip angle %.4f rad; %zu points, "
+                "%d factorizations\n", follower ? "follower" : "dead", -u.x(), length - ref.x, u.z(), ref.w,
+                ref.tip_angle, s.path.points.size(), s.path.factorizations);
+    EXPECT_NEAR(-u.x(), length - ref.x, 0.02 * length);
+    EXPECT_NEAR(u.z(), ref.w, 0.02 * length);
+  }
 }
 
 }  // namespace

@@ -45,8 +45,10 @@ class Tracer {
   }
 
   // x = K^-1 b for the full (unsymmetric) consistent tangent: GMRES preconditioned by the
-  // factor of its symmetric part (which alone is the answer without element tangents).
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+  // factor of its symmetric part (which alone is the answer without element tangents). With a
+  // follower load and a state, K includes its load stiffness -load d(f)/du at that state
+  // (central differences of the follower load along each Krylov vector).
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0) const {
     Eigen::VectorXd x(b.size());
     factor_->solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
@@ -62,6 +64,7 @@ class Tracer {
       z.emplace_back(b.size());
       factor_->solve(v[j].data(), z[j].data());
       Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
+      if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
       for (int i = 0; i <= j; ++i) {
         h(i, j) = w.dot(v[i]);
         w -= h(i, j) * v[i];
@@ -89,6 +92,16 @@ class Tracer {
     for (int j = 0; j < used; ++j) x += y[j] * z[j];
     return x;
   }
+  // d/de f(state + e z) at e = 0 of the follower load, by central differences.
+  Eigen::VectorXd load_derivative(const ShellState& state, const Eigen::VectorXd& z) const {
+    const double size = z.lpNorm<Eigen::Infinity>();
+    if (!(size > 0)) return Eigen::VectorXd::Zero(z.size());
+    const double e = 1e-6 / size;
+    ShellState plus = state, minus = state;
+    shell_.update(plus, e * z);
+    shell_.update(minus, -e * z);
+    return (o_.follower_load(plus) - o_.follower_load(minus)) / (2 * e);
+  }
   double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
     return (a.array() * weight_.array() * b.array()).sum();
   }
@@ -97,7 +110,7 @@ class Tracer {
   // arc, predictor sign from previous), else load control by dlambda. False when it fails.
   bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous, PathPoint& out,
             Eigen::VectorXd& increment) {
-    const Eigen::VectorXd ut0 = solve(load_at(from.state));
+    const Eigen::VectorXd ut0 = solve(load_at(from.state), &from.state, from.load);
     if (arc > 0) {
       const double sign = previous.size() && dot(previous, ut0) < 0 ? -1.0 : 1.0;
       dlambda = sign * arc / std::sqrt(dot(ut0, ut0));
@@ -120,10 +133,10 @@ class Tracer {
       if (it == o_.max_iterations) return false;
       if (o_.full_newton || (it > 0 && norm > 0.25 * previous_residual)) {
         if (!factor_at(out.state)) return false;
-        ut = solve(reference);
+        ut = solve(reference, &out.state, out.load);
       }
       previous_residual = norm;
-      const Eigen::VectorXd ur = solve(r);
+      const Eigen::VectorXd ur = solve(r, &out.state, out.load);
       double dl = 0;
       if (arc > 0) {
         const Eigen::VectorXd base = increment + ur;

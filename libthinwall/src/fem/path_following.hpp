@@ -47,8 +47,9 @@ struct PathOptions {
   double max_measure = std::numeric_limits<double>::infinity();
   // A scalar of the state recorded at every point and compared with max_measure (optional).
   std::function<double(const ShellState&)> measure;
-  // Follower loads: the reference load at a state (replaces the fixed load; its load stiffness is
-  // left out of the tangent, so Newton converges linearly there).
+  // Follower loads: the reference load at a state (replaces the fixed load). Its load stiffness
+  // enters the unsymmetric solves (by differences, with unsymmetric_iterations > 0), not the
+  // factored symmetric part, nor the inertia.
   std::function<Eigen::VectorXd(const ShellState&)> follower_load;
   // Called with the fraction done; may throw to cancel.
   std::function<void(double)> progress;
