@@ -78,7 +78,8 @@ class _Struct(ctypes.Structure):
 
 class PinchCurveOptions(_Struct):
     _fields_ = [("struct_size", c_size_t), ("partner", c_int32), ("force_max", c_double),
-                ("steps", c_int), ("follower", c_int), ("threads", c_int)]
+                ("steps", c_int), ("follower", c_int), ("threads", c_int),
+                ("max_deflection", c_double)]
 
 
 class PinchCurveInfo(_Struct):

@@ -198,13 +198,15 @@ class Model(OnMesh):
         return StiffnessMap.compute(self, force=force, progress=progress, method=method)
 
     def pinch_curve(self, vertex, partner=None, force_max=10.0, steps=20, follower=False,
-                    progress=False, threads=0):
+                    progress=False, threads=0, max_deflection=None):
         """Geometrically nonlinear force-deflection curve of the paired pinch at ``vertex`` (a
         :class:`thinwall.PinchCurve`): partner None = the model's antipode, -1 = single-point
-        load, else a vertex; force_max in newtons; limit points are passed and reported."""
+        load, else a vertex; force_max in newtons; limit points are passed and reported;
+        max_deflection (m): stop once |u_x| exceeds it (None: no limit)."""
         from .pinch_curve import PinchCurve
         return PinchCurve.compute(self, vertex, partner=partner, force_max=force_max, steps=steps,
-                                  follower=follower, progress=progress, threads=threads)
+                                  follower=follower, progress=progress, threads=threads,
+                                  max_deflection=max_deflection)
 
     def __repr__(self):
         i = self.info

@@ -62,7 +62,7 @@ class PinchCurve:
 
     @classmethod
     def compute(cls, model, vertex, partner=None, force_max=10.0, steps=20, follower=False,
-                progress=False, threads=0) -> "PinchCurve":
+                progress=False, threads=0, max_deflection=None) -> "PinchCurve":
         """The curve at ``vertex`` of a :class:`thinwall.Model` (see Model.pinch_curve)."""
         options = _abi.options(_abi.PinchCurveOptions, lib.tw_pinch_curve_options_default)
         options.partner = -2 if partner is None else int(partner)
@@ -70,6 +70,7 @@ class PinchCurve:
         options.steps = int(steps)
         options.follower = 1 if follower else 0
         options.threads = int(threads)
+        options.max_deflection = 0.0 if max_deflection is None else float(max_deflection)
         out = c_void_p()
         with Progress(progress) as callback:
             lib.tw_model_pinch_curve(model.handle, int(vertex), byref(options), callback.fn, None,

@@ -427,6 +427,7 @@ typedef struct tw_pinch_curve_options {
   int steps;         /* first step force_max / steps, adaptive after; 20 */
   int follower;      /* non-zero: the forces turn with the surface normals; 0 */
   int threads;       /* 0 = all cores */
+  double max_deflection; /* m; > 0: the curve stops once |u_x| exceeds it; 0 = no limit */
 } tw_pinch_curve_options;
 
 typedef struct tw_pinch_curve_info {

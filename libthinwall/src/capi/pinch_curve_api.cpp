@@ -56,6 +56,11 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
     po.steps = o.steps;
     po.follower = o.follower != 0;
     po.threads = o.threads;
+    tw::capi::require_finite(o.max_deflection, fn, "options.max_deflection", false);
+    if (o.max_deflection < 0)
+      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.max_deflection = " +
+                                                   std::to_string(o.max_deflection) + " m must be >= 0 (0: no limit)");
+    po.max_deflection = o.max_deflection;
     tw::report_progress(progress, user, 0.0, "pinch curve: starting");
     tw::fem::PinchCurve curve = tw::fem::pinch_curve(
         *model->model, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });

@@ -106,15 +106,24 @@ class Tracer {
     return (a.array() * weight_.array() * b.array()).sum();
   }
 
+  // The sign of the load increment of the next arc from `from`: the load turns back only where
+  // the tangent is singular, so while the inertia is that of the previous point the previous
+  // step's sign holds; else (and on the first step) the predictor follows the previous
+  // increment. ut is the tangent displacement K^-1 f at `from`.
+  double predictor_sign(const Eigen::VectorXd& previous, double previous_dlambda, bool inertia_changed,
+                        const Eigen::VectorXd& ut) const {
+    if (!previous.size()) return 1.0;
+    if (!inertia_changed && previous_dlambda != 0) return previous_dlambda > 0 ? 1.0 : -1.0;
+    return dot(previous, ut) < 0 ? -1.0 : 1.0;
+  }
+
   // One step from `from` (whose tangent is factored). Arc length when arc > 0 (cylindrical, radius
-  // arc, predictor sign from previous), else load control by dlambda. False when it fails.
-  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous, PathPoint& out,
-            Eigen::VectorXd& increment) {
+  // arc, predictor sign from predictor_sign), else load control by dlambda. False when it fails.
+  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous,
+            double previous_dlambda, bool inertia_changed, PathPoint& out, Eigen::VectorXd& increment) {
     const Eigen::VectorXd ut0 = solve(load_at(from.state), &from.state, from.load);
-    if (arc > 0) {
-      const double sign = previous.size() && dot(previous, ut0) < 0 ? -1.0 : 1.0;
-      dlambda = sign * arc / std::sqrt(dot(ut0, ut0));
-    }
+    if (arc > 0)
+      dlambda = predictor_sign(previous, previous_dlambda, inertia_changed, ut0) * arc / std::sqrt(dot(ut0, ut0));
     increment = dlambda * ut0;
     out.state = from.state;
     shell_.update(out.state, increment);
@@ -245,17 +254,21 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     double dlambda = arc_control ? 0 : std::min(size, o.final_load - from.load);
     if (!arc_control && station < o.stations.size()) dlambda = std::min(dlambda, o.stations[station] - from.load);
     double radius = arc_control ? size : 0;
+    const size_t count = r.points.size();
+    const double previous_dlambda = count > 1 ? from.load - r.points[count - 2].load : 0.0;
+    const bool inertia_changed = count > 1 && from.negative_pivots != r.points[count - 2].negative_pivots;
     // An arc-length step that would pass final_load on a rising branch lands on it by load control.
     if (arc_control && previous.size()) {
       const Eigen::VectorXd ut = tracer.solve(tracer.load_at(from.state));
-      const double predicted = from.load + (tracer.dot(previous, ut) < 0 ? -1 : 1) * size / std::sqrt(tracer.dot(ut, ut));
+      const double predicted =
+          from.load + tracer.predictor_sign(previous, previous_dlambda, inertia_changed, ut) * size / std::sqrt(tracer.dot(ut, ut));
       if (predicted > o.final_load) {
         radius = 0;
         dlambda = o.final_load - from.load;
       }
     }
     PathPoint next;
-    if (!tracer.step(from, radius, dlambda, previous, next, increment)) {
+    if (!tracer.step(from, radius, dlambda, previous, previous_dlambda, inertia_changed, next, increment)) {
       ++r.cutbacks;
       r.notes.push_back(format("step from load %.6g did not converge; cut back to %.3g of its size", from.load, 0.5));
       size *= 0.5;
