@@ -1,8 +1,10 @@
-"""Cost of one nonlinear pinch curve (tw_model_pinch_curve, 20 steps to 10 N at mid-body) on the
-~12k-vertex thinwall.shapes.bottle, in units of the model's own factorization (the numeric
-Cholesky of build_model, timed in the same run; issue 14 target: at most 30). Run from the checkout:
+"""Cost of one nonlinear pinch curve (tw_model_pinch_curve, 20 steps to 10 N at mid-body) and of
+the top-10 nonlinear force window (rank_point_contacts with the model) on the ~12k-vertex
+thinwall.shapes.bottle, in units of the model's own factorization (the numeric Cholesky of
+build_model, timed in the same run; issue 14 target for the curve: at most 30). Run from the
+checkout:
 
-    THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python bench/pinch_curve.py [--vertices 12000]
+    THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python bench/pinch_curve.py [--vertices 12000] [--no-window]
 """
 from __future__ import annotations
 
@@ -17,7 +19,10 @@ def main():
     parser.add_argument("--vertices", type=int, default=12000)
     parser.add_argument("--steps", type=int, default=20)
     parser.add_argument("--force", type=float, default=10.0)
+    parser.add_argument("--top", type=int, default=10, help="grasps of the nonlinear window")
+    parser.add_argument("--no-window", action="store_true", help="time the single curve only")
     args = parser.parse_args()
+    import thinwall
     from thinwall import shapes
     from thinwall.model import Model
 
@@ -39,6 +44,20 @@ def main():
           f"{seconds:.2f} s = {seconds / unit:.1f} model factorizations (target <= 30)")
     print(f"  critical: {curve.critical} at {curve.critical_force} N; half tangent at "
           f"{curve.half_stiffness_force} N")
+    if args.no_window:
+        return
+    smap = thinwall.StiffnessMap.compute(model, force=args.force)
+    linear_start = time.perf_counter()
+    thinwall.rank_point_contacts(smap, force=args.force, top=args.top)
+    linear = time.perf_counter() - linear_start
+    start = time.perf_counter()
+    grasps = thinwall.rank_point_contacts(smap, force=args.force, top=args.top, model=model,
+                                          nonlinear_top=args.top)
+    window = time.perf_counter() - start - linear
+    factorizations = sum(g.curve.factorizations for g in grasps if g.curve is not None)
+    print(f"top-{args.top} nonlinear force window: {sum(g.nonlinear for g in grasps)} curves, "
+          f"{factorizations} factorizations, {window:.2f} s = {window / unit:.1f} model factorizations "
+          f"({window / unit / max(args.top, 1):.1f} per grasp)")
 
 
 if __name__ == "__main__":

@@ -268,7 +268,11 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
       }
     }
     PathPoint next;
-    if (!tracer.step(from, radius, dlambda, previous, previous_dlambda, inertia_changed, next, increment)) {
+    bool converged = tracer.step(from, radius, dlambda, previous, previous_dlambda, inertia_changed, next, increment);
+    // The corrector may settle on the arc's intersection behind the start, which retraces the
+    // path: refused like a failed step (the displacement keeps its direction through a limit point).
+    if (converged && radius > 0 && previous.size() && tracer.dot(increment, previous) < 0) converged = false;
+    if (!converged) {
       ++r.cutbacks;
       r.notes.push_back(format("step from load %.6g did not converge; cut back to %.3g of its size", from.load, 0.5));
       size *= 0.5;
