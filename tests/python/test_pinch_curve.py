@@ -211,7 +211,7 @@ def test_validation_follower_pinch_of_a_clamped_strip_matches_the_elastica_withi
         small = model.pinch_curve(tip, partner=partner, force_max=1e-6 * total / 2, steps=1,
                                   follower=follower)
         assert small.deflection[-1] * small.linear_stiffness / small.force[-1] == pytest.approx(1, abs=1e-6)
-        curve = model.pinch_curve(tip, partner=partner, force_max=total / 2, steps=20, follower=follower)
+        curve = model.pinch_curve(tip, partner=partner, force_max=total / 2, steps=60, follower=follower)
         assert curve.completed, curve.notes
         x, w = _elastica_tip(3.0, follower)
         reference = length * np.hypot(1 - x, w)
