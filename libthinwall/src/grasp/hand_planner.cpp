@@ -120,7 +120,8 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
     for (const auto& e : c.collision.elements) {
       const Pose placed = root * links[e.link] * e.origin;
       if (c.object.box().exteriorDistance(placed * e.centre) - e.radius > gap) continue;
-      gap = std::min(gap, gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
+      const double bound = gripper::element_lower_bound(e, c.object, placed, near_field(c.o.closing));
+      gap = std::min(gap, bound > near_field(c.o.closing) ? bound : gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
     }
     if (gap < c.o.closing.tolerance) return s;
     s -= gap - 0.5 * c.o.closing.tolerance;
@@ -128,12 +129,17 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
   return NAN;
 }
 
-// Closes and scores one pre-grasp; false when it is rejected (counted in stats).
-bool evaluate(const Context& c, const Candidate& k, HandGrasp& g, HandPlanStats& stats) {
+// The first touch of a candidate's direction, roll and spread (shared by its back-offs).
+double first_touch(const Context& c, const Candidate& k) {
+  const auto open = c.hand.model->link_poses(c.hand.joint_values(k.spread, {}));
+  return first_touch(c, orientation(c.hand, k.direction, k.roll), open, k.direction);
+}
+
+// Closes and scores one pre-grasp backed off from its first touch (NaN: none); false when it is
+// rejected (counted in stats).
+bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, HandPlanStats& stats) {
   ++stats.poses;
   const Eigen::Matrix3d rotation = orientation(c.hand, k.direction, k.roll);
-  const auto open = c.hand.model->link_poses(c.hand.joint_values(k.spread, {}));
-  const double touch = first_touch(c, rotation, open, k.direction);
   if (!std::isfinite(touch)) {
     ++stats.rejected_start;
     return false;
@@ -238,11 +244,14 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
                        const gripper::GripperCollision& collision, const HandPlanOptions& o, tw_progress_fn progress,
                        void* user) {
   validate(o, "tw_hand_plan");
-  if (!map.mesh || map.mesh->hash != model.mesh->hash || map.compliance.size() != 9 * size_t(model.mesh->vertex_count()))
+  // A mid-surface model (issue 15) plans on the mesh the user gave, the map's; the coupling reaches
+  // the model through the vertices beneath the contacts.
+  const MeshPtr& on = model.transfer ? model.transfer->user_mesh : model.mesh;
+  if (!map.mesh || map.mesh->hash != on->hash || map.compliance.size() != 9 * size_t(on->vertex_count()))
     throw Error(TW_ERR_INVALID_ARGUMENT, "tw_hand_plan: the stiffness map does not live on the model's mesh");
   report_progress(progress, user, 0.0, "hand: features");
-  const Mesh& mesh = *model.mesh;
-  const auto object = gripper::object_collision(model.mesh);
+  const Mesh& mesh = *on;
+  const auto object = gripper::object_collision(on);
   Context c{model, map, mesh, hand, collision, *object, o, score::surface_features(mesh, o.scores), {}, {}, {}, 0, 0, -INFINITY, 0, 0, {}};
   c.up = Eigen::Vector3d(o.scores.up[0], o.scores.up[1], o.scores.up[2]).normalized();
   c.centre = 0.5 * (mesh.vertices.colwise().minCoeff() + mesh.vertices.colwise().maxCoeff()).transpose();
@@ -280,11 +289,16 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   std::vector<HandGrasp> slots(candidates.size());
   std::vector<char> kept(candidates.size(), 0);
   std::vector<HandPlanStats> counts(candidates.size());
-  const size_t batch = 256;
-  for (size_t begin = 0; begin < candidates.size(); begin += batch) {
-    const size_t end = std::min(candidates.size(), begin + batch);
-    parallel_for(begin, end, o.threads, [&](size_t i) { kept[i] = evaluate(c, candidates[i], slots[i], counts[i]); });
-    report_progress(progress, user, 0.9 * double(end) / double(candidates.size()), "hand: closing");
+  // Candidates come in groups of the back-offs of one direction, roll and spread (consecutive).
+  const size_t depths = c.backoffs.size(), groups = candidates.size() / depths, batch = 64;
+  for (size_t begin = 0; begin < groups; begin += batch) {
+    const size_t end = std::min(groups, begin + batch);
+    parallel_for(begin, end, o.threads, [&](size_t group) {
+      const double touch = first_touch(c, candidates[group * depths]);
+      for (size_t i = group * depths; i < (group + 1) * depths; ++i)
+        kept[i] = evaluate(c, candidates[i], touch, slots[i], counts[i]);
+    });
+    report_progress(progress, user, 0.9 * double(end) / double(groups), "hand: closing");
   }
   std::vector<HandGrasp> scored;
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -304,9 +318,10 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   const int32_t shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
   std::vector<HandGrasp> coupled;
   for (size_t i : suppress(scored, o, shortlist)) {
-    HandGrasp g = std::move(scored[i]);
     std::vector<SurfacePoint> points;
-    for (const auto& contact : g.contacts) points.push_back(contact.surface);
+    for (const auto& contact : scored[i].contacts) points.push_back(contact.surface);
+    if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
+    HandGrasp g = std::move(scored[i]);
     g.deformation = deform(model, points, equal_normal_forces(points, o.scores.force));
     score(c, g, g.deformation.largest);
     coupled.push_back(std::move(g));
