@@ -2,6 +2,7 @@
 // for geometric nonlinear analysis of shells", Finite Elements in Analysis and Design 40,
 // 1551-1569, with the EICR shell (fem/corotational.hpp) and the path follower
 // (fem/path_following.hpp). Each test states the reference and its tolerance.
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -138,6 +139,131 @@ TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Pe
   EXPECT_NEAR(pts[bottom].load, 0.1729, 0.03 * 0.1729);
   EXPECT_GT(pts.back().measure, 25.0) << "the path must pass the lower limit and stiffen again";
   EXPECT_GT(pts.back().load, pts[bottom].load);
+}
+
+TEST(NonlinearValidation, Hemisphere18DegreeHole16x16AtPmaxWithin4Percent_validation) {
+  // Sze §3.4, Table 5a: R 10, h 0.04, E 6.825e7, nu 0.3, alternating radial point forces with
+  // P_max = 400; at P_max V_A = 4.067 (A pulled out along +y) and -U_B = 8.178 (B pushed in
+  // along -x). Quarter model (the symmetry planes of tw_bench::pinched_hemisphere); each load
+  // point lies on a symmetry plane, so the quarter carries half of it: P/2 at A and at B.
+  const int n = 16;
+  tw_bench::ShellProblem p = tw_bench::pinched_hemisphere(n);
+  const double p_max = 400;
+  std::fill(p.load.begin(), p.load.end(), 0.0);
+  const int32_t b = p.at(0, 0), a = p.at(0, n);
+  p.force(0, 0, {-p_max / 2, 0, 0});
+  p.force(0, n, {0, p_max / 2, 0});
+  PathOptions o;
+  o.control = PathControl::load;
+  o.first_increment = 0.01;
+  o.stations = {0.25, 0.5, 1.0};
+  o.max_growth = 10.0;
+  o.max_steps = 300;
+  o.desired_iterations = 6;
+  o.tolerance = 1e-6;
+  const Solved s = follow(p, o);
+  std::printf("  %zu points, %d factorizations, %d cut-backs\n", s.path.points.size(), s.path.factorizations,
+              s.path.cutbacks);
+  ASSERT_TRUE(s.path.completed);
+  for (const auto& point : s.path.points)
+    if (point.load == 0.25 || point.load == 0.5 || point.load == 1.0)
+      std::printf("  P/P_max %.2f: V_A %.4f, -U_B %.4f\n", point.load, point.state.displacement[a].y(),
+                  -point.state.displacement[b].x());
+  const tw::fem::ShellState& end = s.path.points.back().state;
+  std::printf("  at P_max: V_A %.4f (ref 4.067), -U_B %.4f (ref 8.178)\n", end.displacement[a].y(),
+              -end.displacement[b].x());
+  EXPECT_NEAR(end.displacement[a].y(), 4.067, 0.04 * 4.067);
+  EXPECT_NEAR(-end.displacement[b].x(), 8.178, 0.04 * 8.178);
+}
+
+// Tip angle and tip position (x, w) of the inextensible elastica EI theta'' = -F cos(theta - beta)
+// clamped at s = 0 and loaded at s = L by a force F normal to the direction beta (beta = 0: a
+// dead force along +w; beta = theta_tip: a follower force normal to the tip), by RK4 on
+// (theta, theta') from the tip, theta(L) = tip, theta'(L) = 0, the tip angle found by bisection.
+struct Elastica { double tip_angle, x, w; };
+Elastica elastica_tip(double force, double ei, double length, bool follower) {
+  const int steps = 4000;
+  const double h = length / steps;
+  auto shoot = [&](double tip, Elastica& e) {  // theta(0) for a tip angle
+    const double beta = follower ? tip : 0.0;
+    auto rhs = [&](double th, double dth) { return std::array<double, 2>{dth, -force / ei * std::cos(th - beta)}; };
+    double th = tip, dth = 0, x = 0, w = 0;
+    for (int i = 0; i < steps; ++i) {  // backwards in s: d/d(-s)
+      x += h * std::cos(th);  // midpoint-free quadrature is fine at 4000 steps
+      w += h * std::sin(th);
+      const auto k1 = rhs(th, dth);
+      const auto k2 = rhs(th - h / 2 * k1[0], dth - h / 2 * k1[1]);
+      const auto k3 = rhs(th - h / 2 * k2[0], dth - h / 2 * k2[1]);
+      const auto k4 = rhs(th - h * k3[0], dth - h * k3[1]);
+      th -= h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]);
+      dth -= h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
+    }
+    e = {tip, x, w};
+    return th;
+  };
+  double lo = 0, hi = 3.0;  // theta(0) rises with the tip angle on this bracket
+  Elastica e{};
+  for (int i = 0; i < 100; ++i) {
+    const double mid = (lo + hi) / 2;
+    (shoot(mid, e) > 0 ? hi : lo) = mid;
+  }
+  shoot((lo + hi) / 2, e);
+  return e;
+}
+
+TEST(NonlinearValidation, CantileverFollowerTipForce16x1TipWithin2PercentOfLengthOfTheElastica_validation) {
+  // A follower force (normal to the tip, the path's follower_load) against the same force held
+  // in its first direction, on the strip of Sze §3.2 (L 12, b 1, h 0.1, E 1.2e6, nu 0) at
+  // F L^2 / EI = 3; references: the elastica of each load (elastica_tip, RK4). Tolerance 2 % of L.
+  const double length = 12, width = 1, h = 0.1, e = 1.2e6, ei = e * width * h * h * h / 12;
+  const double force = 3 * ei / (length * length);
+  for (bool follower : {false, true}) {
+    tw_bench::ShellProblem p = strip(16, 1, length, width);
+    p.thickness = h;
+    p.material = {e, 0.0};
+    std::vector<int32_t> tip;
+    for (int v = 0; v < p.vertices.rows(); ++v) {
+      if (p.vertices(v, 0) == 0)
+        for (int d = 0; d < 6; ++d) p.fixed[6 * v + d] = 1;
+      if (p.vertices(v, 0) == length) {
+        tip.push_back(v);
+        p.load[6 * v + 2] = force / 2;
+      }
+    }
+    PathOptions o;
+    o.control = PathControl::load;
+    o.first_increment = 0.1;
+    o.stations = {1.0};
+    o.max_growth = 1.0;
+    o.max_steps = 100;
+    o.max_iterations = 40;  // the follower's load stiffness is not in the tangent: linear convergence
+    o.tolerance = 1e-6;
+    tw::fem::NonlinearShell* shell = nullptr;
+    if (follower)
+      o.follower_load = [&](const tw::fem::ShellState& s) {
+        std::vector<double> full(6 * s.displacement.size(), 0.0);
+        for (int32_t v : tip) {
+          const Eigen::Vector3d f = s.rotation[v] * Eigen::Vector3d(0, 0, force / 2);
+          for (int d = 0; d < 3; ++d) full[6 * v + d] = f[d];
+        }
+        return tw::fem::reduce_load(shell->dofs(), full);
+      };
+    Solved s;
+    const int32_t nv = static_cast<int32_t>(p.vertices.rows());
+    s.shell = std::make_unique<tw::fem::NonlinearShell>(p.vertices, p.faces, std::vector<double>(nv, p.thickness),
+                                                         p.material, tw::fem::number_dofs(nv, p.fixed), 0);
+    shell = s.shell.get();
+    s.path = tw::fem::follow_path(*s.shell, tw::fem::reduce_load(s.shell->dofs(), p.load), o);
+    for (const std::string& note : s.path.notes) std::printf("  note: %s\n", note.c_str());
+    ASSERT_TRUE(s.path.completed);
+    const Elastica ref = elastica_tip(force, ei, length, follower);
+    const Eigen::Vector3d u = s.path.points.back().state.displacement[tip[0]];
+    std::printf("  %s force: tip -U %.4f (elastica %.4f), W %.4f (elastica %.4f), tip angle %.4f rad; %zu points, "
+                "%d factorizations\n", follower ? "follower" : "dead", -u.x(), length - ref.x, u.z(), ref.w,
+                ref.tip_angle, s.path.points.size(), s.path.factorizations);
+    EXPECT_NEAR(-u.x(), length - ref.x, 0.02 * length);
+    EXPECT_NEAR(u.z(), ref.w, 0.02 * length);
+  }
 }
 
 }  // namespace
