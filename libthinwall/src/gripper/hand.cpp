@@ -126,6 +126,111 @@ std::vector<Finger> find_fingers(const Model& model, std::vector<bool>& palm) {
 // Rate sign of a joint opened at value: away from the limit it sits on (+1 when inside its range).
 double away_from_limit(const Joint& j, double value) { return value >= j.upper && j.upper > j.lower ? -1.0 : 1.0; }
 
+// The palm links, the approach axis (from the override, else from how the fingertips curl) and the
+// palm centre (the palm's front face along the approach), with the hand open at poses.
+void derive_approach(Hand& hand, const std::vector<Pose>& poses, const std::vector<bool>& palm, const Json& config,
+                     const std::string& config_path) {
+  const Model& model = *hand.model;
+  const auto& joints = model.joints;
+  Eigen::Vector3d palm_sum = Eigen::Vector3d::Zero(), tips = Eigen::Vector3d::Zero();
+  int palm_count = 0;
+  for (size_t l = 0; l < model.links.size(); ++l)
+    if (palm[l] && !model.links[l].ignored && !model.links[l].geometry.empty()) {
+      hand.palm_links.push_back(static_cast<int>(l));
+      link_centre(model, poses, static_cast<int>(l), palm_sum, palm_count);
+    }
+  const Eigen::Vector3d palm_centroid = palm_count ? Eigen::Vector3d(palm_sum / palm_count) : Eigen::Vector3d::Zero();
+  // Each finger's tip link curls when its last joint turns away from its limit: towards the palm
+  // axis and forwards; over all fingers the inward parts cancel and the forward part remains.
+  for (const auto& f : hand.fingers) {
+    const int last = f.joints.back();
+    std::vector<double> turned = hand.open_values;
+    turned[last] += 0.05 * away_from_limit(joints[last], turned[last]);
+    const auto curled = model.link_poses(model.resolve_mimics(turned));
+    Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();
+    int n_before = 0, n_after = 0;
+    link_centre(model, poses, f.links.back(), before, n_before);
+    link_centre(model, curled, f.links.back(), after, n_after);
+    if (n_before > 0 && (after - before).norm() > 0) tips += (after - before).normalized();
+  }
+  if (config.contains("approach")) {
+    hand.approach = Eigen::Vector3d(config["approach"][0], config["approach"][1], config["approach"][2]);
+    if (!(hand.approach.norm() > 0)) throw Error(Status::parse, config_path + ": approach must not be zero");
+    hand.approach.normalize();
+  } else {
+    if (!(tips.norm() > 1e-6))
+      throw Error(Status::parse, model.source + ": cannot derive the approach axis (the fingers do not curl in a common "
+                                               "direction); give \"approach\" in an override file");
+    hand.approach = snap_to_axis(tips);
+  }
+  double front = 0;
+  for (int l : hand.palm_links)
+    for (const auto& g : model.links[l].geometry)
+      for (Eigen::Index i = 0; i < g.vertices->rows(); ++i)
+        front = std::max(front, (poses[l] * g.origin * Eigen::Vector3d(g.vertices->row(i).transpose()) - palm_centroid).dot(hand.approach));
+  hand.palm_centre = palm_centroid + front * hand.approach;
+}
+
+// Each finger's spread and closing drives (named in the override, else derived per finger), their
+// travel (drive_max) and the hand's spread_max, with the hand open at poses.
+void derive_drives(Hand& hand, const std::vector<Pose>& poses, const Json& config, const std::string& config_path) {
+  const Model& model = *hand.model;
+  const auto& joints = model.joints;
+  auto joint_named = [&](const std::string& name, const char* key) {
+    const int j = model.joint_index(name);
+    if (j < 0) throw Error(Status::parse, config_path + ": " + key + " names unknown joint " + name);
+    if (joints[j].type == JointType::Fixed || joints[j].mimic >= 0)
+      throw Error(Status::parse, config_path + ": " + key + " names " + name + ", a fixed or mimic joint");
+    return j;
+  };
+  const bool named = config.contains("closing_joints") || config.contains("spread_joints");
+  hand.derivation = named ? "override " + config_path : "derived";
+  std::map<int, double> spread_rates, closing_rates;
+  if (named) {
+    const Json spread = config.value("spread_joints", Json::object()), closing = config.value("closing_joints", Json::object());
+    for (const auto& item : spread.items()) spread_rates[joint_named(item.key(), "spread_joints")] = item.value().get<double>();
+    for (const auto& item : closing.items()) closing_rates[joint_named(item.key(), "closing_joints")] = item.value().get<double>();
+  }
+  for (auto& finger : hand.fingers) {
+    for (size_t k = 0; k < finger.joints.size(); ++k) {
+      const int j = finger.joints[k];
+      if (joints[j].mimic >= 0) continue;
+      const Eigen::Vector3d axis = (poses[joints[j].parent] * joints[j].origin).linear() * joints[j].axis;
+      const bool spread = named ? spread_rates.count(j) > 0
+                                : k == 0 && joints[j].type != JointType::Prismatic && std::fabs(axis.dot(hand.approach)) > std::cos(10 * M_PI / 180);
+      const double rate = named ? (spread ? spread_rates[j] : closing_rates.count(j) ? closing_rates[j] : 0.0)
+                                : away_from_limit(joints[j], hand.open_values[j]);
+      if (rate == 0) continue;
+      if (spread) {
+        finger.spread = j;
+        hand.spread.push_back({j, rate});
+      } else {
+        finger.closing.push_back({j, rate});
+      }
+    }
+    if (finger.closing.empty())
+      throw Error(Status::parse, model.source + ": finger " + finger.name + " has no closing joint" +
+                                    (named ? " in closing_joints of " + config_path : std::string()));
+    for (const auto& d : finger.closing) {
+      const Joint& j = joints[d.joint];
+      const double travel = (d.rate > 0 ? j.upper - hand.open_values[d.joint] : hand.open_values[d.joint] - j.lower) / std::fabs(d.rate);
+      if (!std::isfinite(travel))
+        throw Error(Status::parse, model.source + ": closing joint " + j.name + " has no finite limit to close to");
+      finger.drive_max = std::max(finger.drive_max, travel);
+    }
+    if (!(finger.drive_max > 0))
+      throw Error(Status::parse, model.source + ": finger " + finger.name + " cannot close: its joints start at their limits");
+  }
+  hand.spread_max = hand.spread.empty() ? 0.0 : INFINITY;
+  for (const auto& d : hand.spread) {
+    const Joint& j = joints[d.joint];
+    hand.spread_max = std::min(hand.spread_max, (d.rate > 0 ? j.upper - hand.open_values[d.joint]
+                                                              : hand.open_values[d.joint] - j.lower) / std::fabs(d.rate));
+  }
+  if (config.contains("spread_max")) hand.spread_max = std::min(hand.spread_max, config["spread_max"].get<double>());
+  if (!std::isfinite(hand.spread_max)) hand.spread_max = M_PI;
+}
+
 }  // namespace
 
 HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
@@ -144,13 +249,6 @@ HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
   hand->config_path = config_path;
   const Model& model = *hand->model;
   const auto& joints = model.joints;
-  auto joint_named = [&](const std::string& name, const char* key) {
-    const int j = model.joint_index(name);
-    if (j < 0) throw Error(Status::parse, config_path + ": " + key + " names unknown joint " + name);
-    if (joints[j].type == JointType::Fixed || joints[j].mimic >= 0)
-      throw Error(Status::parse, config_path + ": " + key + " names " + name + ", a fixed or mimic joint");
-    return j;
-  };
 
   std::vector<bool> palm;
   hand->fingers = find_fingers(model, palm);
@@ -161,92 +259,8 @@ HandPtr load_hand(const std::string& urdf_path, const GripperOptions& options) {
   for (size_t j = 0; j < joints.size(); ++j) hand->open_values[j] = std::clamp(0.0, joints[j].lower, joints[j].upper);
   const auto poses = model.link_poses(model.resolve_mimics(hand->open_values));
 
-  // Palm centroid and the approach axis.
-  Eigen::Vector3d palm_sum = Eigen::Vector3d::Zero(), tips = Eigen::Vector3d::Zero();
-  int palm_count = 0;
-  for (size_t l = 0; l < model.links.size(); ++l)
-    if (palm[l] && !model.links[l].ignored && !model.links[l].geometry.empty()) {
-      hand->palm_links.push_back(static_cast<int>(l));
-      link_centre(model, poses, static_cast<int>(l), palm_sum, palm_count);
-    }
-  const Eigen::Vector3d palm_centroid = palm_count ? Eigen::Vector3d(palm_sum / palm_count) : Eigen::Vector3d::Zero();
-  // Each finger's tip link curls when its last joint turns away from its limit: towards the palm
-  // axis and forwards; over all fingers the inward parts cancel and the forward part remains.
-  for (const auto& f : hand->fingers) {
-    const int last = f.joints.back();
-    std::vector<double> turned = hand->open_values;
-    turned[last] += 0.05 * away_from_limit(joints[last], turned[last]);
-    const auto curled = model.link_poses(model.resolve_mimics(turned));
-    Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();
-    int n_before = 0, n_after = 0;
-    link_centre(model, poses, f.links.back(), before, n_before);
-    link_centre(model, curled, f.links.back(), after, n_after);
-    if (n_before > 0 && (after - before).norm() > 0) tips += (after - before).normalized();
-  }
-  if (config.contains("approach")) {
-    hand->approach = Eigen::Vector3d(config["approach"][0], config["approach"][1], config["approach"][2]);
-    if (!(hand->approach.norm() > 0)) throw Error(Status::parse, config_path + ": approach must not be zero");
-    hand->approach.normalize();
-  } else {
-    if (!(tips.norm() > 1e-6))
-      throw Error(Status::parse, model.source + ": cannot derive the approach axis (the fingers do not curl in a common "
-                                               "direction); give \"approach\" in an override file");
-    hand->approach = snap_to_axis(tips);
-  }
-  double front = 0;
-  for (int l : hand->palm_links)
-    for (const auto& g : model.links[l].geometry)
-      for (Eigen::Index i = 0; i < g.vertices->rows(); ++i)
-        front = std::max(front, (poses[l] * g.origin * Eigen::Vector3d(g.vertices->row(i).transpose()) - palm_centroid).dot(hand->approach));
-  hand->palm_centre = palm_centroid + front * hand->approach;
-
-  // Spread and closing drives: named in the override, else derived per finger.
-  const bool named = config.contains("closing_joints") || config.contains("spread_joints");
-  hand->derivation = named ? "override " + config_path : "derived";
-  std::map<int, double> spread_rates, closing_rates;
-  if (named) {
-    const Json spread = config.value("spread_joints", Json::object()), closing = config.value("closing_joints", Json::object());
-    for (const auto& item : spread.items()) spread_rates[joint_named(item.key(), "spread_joints")] = item.value().get<double>();
-    for (const auto& item : closing.items()) closing_rates[joint_named(item.key(), "closing_joints")] = item.value().get<double>();
-  }
-  for (auto& finger : hand->fingers) {
-    for (size_t k = 0; k < finger.joints.size(); ++k) {
-      const int j = finger.joints[k];
-      if (joints[j].mimic >= 0) continue;
-      const Eigen::Vector3d axis = (poses[joints[j].parent] * joints[j].origin).linear() * joints[j].axis;
-      const bool spread = named ? spread_rates.count(j) > 0
-                                : k == 0 && joints[j].type != JointType::Prismatic && std::fabs(axis.dot(hand->approach)) > std::cos(10 * M_PI / 180);
-      const double rate = named ? (spread ? spread_rates[j] : closing_rates.count(j) ? closing_rates[j] : 0.0)
-                                : away_from_limit(joints[j], hand->open_values[j]);
-      if (rate == 0) continue;
-      if (spread) {
-        finger.spread = j;
-        hand->spread.push_back({j, rate});
-      } else {
-        finger.closing.push_back({j, rate});
-      }
-    }
-    if (finger.closing.empty())
-      throw Error(Status::parse, model.source + ": finger " + finger.name + " has no closing joint" +
-                                    (named ? " in closing_joints of " + config_path : std::string()));
-    for (const auto& d : finger.closing) {
-      const Joint& j = joints[d.joint];
-      const double travel = (d.rate > 0 ? j.upper - hand->open_values[d.joint] : hand->open_values[d.joint] - j.lower) / std::fabs(d.rate);
-      if (!std::isfinite(travel))
-        throw Error(Status::parse, model.source + ": closing joint " + j.name + " has no finite limit to close to");
-      finger.drive_max = std::max(finger.drive_max, travel);
-    }
-    if (!(finger.drive_max > 0))
-      throw Error(Status::parse, model.source + ": finger " + finger.name + " cannot close: its joints start at their limits");
-  }
-  hand->spread_max = hand->spread.empty() ? 0.0 : INFINITY;
-  for (const auto& d : hand->spread) {
-    const Joint& j = joints[d.joint];
-    hand->spread_max = std::min(hand->spread_max, (d.rate > 0 ? j.upper - hand->open_values[d.joint]
-                                                              : hand->open_values[d.joint] - j.lower) / std::fabs(d.rate));
-  }
-  if (config.contains("spread_max")) hand->spread_max = std::min(hand->spread_max, config["spread_max"].get<double>());
-  if (!std::isfinite(hand->spread_max)) hand->spread_max = M_PI;
+  derive_approach(*hand, poses, palm, config, config_path);
+  derive_drives(*hand, poses, config, config_path);
   return hand;
 }
 
