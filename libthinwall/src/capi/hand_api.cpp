@@ -246,7 +246,9 @@ TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand
     const auto& h = get(hand, "tw_hand_plan");
     tw::capi::reset_out(out, "tw_hand_plan");
     const tw_hand_plan_options given = read_options(options, tw_hand_plan_options_default, "tw_hand_plan");
-    check_score_options(given.scores, "tw_hand_plan");
+    check_hand_plan_options(given, "tw_hand_plan");
+    if (!grasp::map_fits_model(*model->model, *map->map))
+      throw Error(Status::invalid_argument, "tw_hand_plan: the stiffness map does not live on the model's mesh");
     const auto o = translate(given);
     const auto set = grasp::plan_hand(*model->model, *map->map, h, *hand->collision, o, progress, user);
     Json result = {{"provenance", tw::json::parse(set.provenance_json, "hand plan provenance")}, {"grasps", Json::array()}};

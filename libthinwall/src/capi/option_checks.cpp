@@ -1,4 +1,4 @@
-// Argument checks of the score, rank and plan options (capi/option_checks.hpp).
+// Argument checks of the score, rank, plan and hand plan options (capi/option_checks.hpp).
 #include "capi/option_checks.hpp"
 
 #include <cmath>
@@ -92,6 +92,36 @@ void check_plan_options(const tw_plan_options& o, const char* function) {
   check(o.contact_clearance, "contact_clearance", false);
   if (o.max_pairs < 0)
     throw Error(tw::Status::invalid_argument, std::string(function) + ": plan option max_pairs must be >= 0");
+}
+
+void check_hand_plan_options(const tw_hand_plan_options& o, const char* function) {
+  check_score_options(o.scores, function);
+  auto count = [&](int value, const char* name, int lo, int hi) {
+    if (value < lo || value > hi)
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
+                                               std::to_string(value) + " must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+  };
+  auto length = [&](double value, const char* name, bool positive) {
+    if (!std::isfinite(value) || value < 0 || (positive && value == 0))
+      throw Error(tw::Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
+                                               std::to_string(value) + " must be a finite number " + (positive ? "> 0" : ">= 0"));
+  };
+  count(o.approaches, "approaches", 1, 10000);
+  count(o.rolls, "rolls", 1, 360);
+  count(o.spreads, "spreads", 1, 360);
+  count(o.depths, "depths", 1, 100);
+  count(o.cone_edges, "cone_edges", 3, 64);
+  count(o.min_contacts, "min_contacts", 0, 64);
+  count(o.shortlist, "shortlist", 0, 100000);
+  length(o.clearance, "clearance", false);
+  length(o.standoff, "standoff", false);
+  length(o.tolerance, "tolerance", true);
+  length(o.friction, "friction", false);
+  length(o.epsilon_weight, "epsilon_weight", false);
+  length(o.nms_distance, "nms_distance", false);
+  length(o.nms_angle_deg, "nms_angle_deg", false);
+  if (o.standoff < o.clearance)
+    throw Error(tw::Status::invalid_argument, std::string(function) + ": hand plan option standoff must be >= clearance");
 }
 
 }  // namespace tw::capi

@@ -211,44 +211,20 @@ void sort_by_key(std::vector<HandGrasp>& grasps) {
 
 }  // namespace
 
-void validate(const HandPlanOptions& o, const char* function) {
-  auto count = [&](int value, const char* name, int lo, int hi) {
-    if (value < lo || value > hi)
-      throw Error(Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
-                                               std::to_string(value) + " must be in " + std::to_string(lo) + ".." + std::to_string(hi));
-  };
-  auto length = [&](double value, const char* name, bool positive) {
-    if (!std::isfinite(value) || value < 0 || (positive && value == 0))
-      throw Error(Status::invalid_argument, std::string(function) + ": hand plan option " + name + " = " +
-                                               std::to_string(value) + " must be a finite number " + (positive ? "> 0" : ">= 0"));
-  };
-  count(o.approaches, "approaches", 1, 10000);
-  count(o.rolls, "rolls", 1, 360);
-  count(o.spreads, "spreads", 1, 360);
-  count(o.depths, "depths", 1, 100);
-  count(o.cone_edges, "cone_edges", 3, 64);
-  count(o.min_contacts, "min_contacts", 0, 64);
-  count(o.shortlist, "shortlist", 0, 100000);
-  length(o.clearance, "clearance", false);
-  length(o.standoff, "standoff", false);
-  length(o.closing.tolerance, "tolerance", true);
-  length(o.friction, "friction", false);
-  length(o.epsilon_weight, "epsilon_weight", false);
-  length(o.nms_distance, "nms_distance", false);
-  length(o.nms_angle_deg, "nms_angle_deg", false);
-  if (o.standoff < o.clearance)
-    throw Error(Status::invalid_argument, std::string(function) + ": hand plan option standoff must be >= clearance");
+bool map_fits_model(const fem::Model& model, const fem::StiffnessMap& map) {
+  const MeshPtr& on = model.transfer ? model.transfer->user_mesh : model.mesh;
+  return map.mesh && map.mesh->hash == on->hash && map.compliance.size() == 9 * size_t(on->vertex_count());
 }
 
 HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, const gripper::Hand& hand,
                        const gripper::GripperCollision& collision, const HandPlanOptions& o, ProgressFn progress,
                        void* user) {
-  validate(o, "tw_hand_plan");
+  // capi checks the options and the map; this guards the room's own callers.
+  if (!map_fits_model(model, map))
+    throw Error(Status::internal, "hand planner: the stiffness map does not live on the model's mesh");
   // A mid-surface model (issue 15) plans on the mesh the user gave, the map's; the coupling reaches
   // the model through the vertices beneath the contacts.
   const MeshPtr& on = model.transfer ? model.transfer->user_mesh : model.mesh;
-  if (!map.mesh || map.mesh->hash != on->hash || map.compliance.size() != 9 * size_t(on->vertex_count()))
-    throw Error(Status::invalid_argument, "tw_hand_plan: the stiffness map does not live on the model's mesh");
   report_progress(progress, user, 0.0, "hand: features");
   const Mesh& mesh = *on;
   const auto object = gripper::object_collision(on);

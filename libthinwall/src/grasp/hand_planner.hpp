@@ -64,8 +64,9 @@ struct HandGraspSet {
   std::string provenance_json;
 };
 
-// Checks the options, naming the bad field after function.
-void validate(const HandPlanOptions& options, const char* function);
+// True when the map lives on the mesh the hand planner plans on (the model's, or for a mid-surface
+// model the user's mesh beneath it) with a compliance block per vertex.
+bool map_fits_model(const fem::Model& model, const fem::StiffnessMap& map);
 
 // Plans hand grasps on the model (its factorization gives the coupling) and its stiffness map
 // (the compliance blocks G_xx rank the candidates before the coupling); deterministic per seed.

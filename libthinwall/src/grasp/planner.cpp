@@ -293,7 +293,7 @@ PairResult evaluate(const Context& c, const GraspValues& candidate) {
 
 GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, const gripper::GripperCollision& collision,
               const PlanOptions& o, ProgressFn progress, void* user, PlanStats* stats_out) {
-  if (!map.mesh) throw Error(Status::invalid_argument, "tw_plan: the stiffness map has no mesh");
+  if (!map.mesh) throw Error(Status::invalid_argument, "gripper planner: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   report_progress(progress, user, 0.0, "pairs");
 

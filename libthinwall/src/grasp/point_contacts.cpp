@@ -104,11 +104,11 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
 }
 
 GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& o) {
-  if (!map.mesh) throw Error(Status::invalid_argument, "tw_rank_point_contacts: the stiffness map has no mesh");
+  if (!map.mesh) throw Error(Status::invalid_argument, "point-contact ranking: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   const int32_t nv = mesh.vertex_count();
   if (map.partner.size() != size_t(nv) || map.displacement.size() != 3 * size_t(nv))
-    throw Error(Status::invalid_argument, "tw_rank_point_contacts: the stiffness map's partner/displacement arrays "
+    throw Error(Status::invalid_argument, "point-contact ranking: the stiffness map's partner/displacement arrays "
                                          "do not match its mesh of " + std::to_string(nv) + " vertices");
   const score::ScoreOptions& so = o.scores;
   const score::SurfaceFeatures features = score::surface_features(mesh, so);
