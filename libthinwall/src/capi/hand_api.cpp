@@ -111,6 +111,10 @@ void hand_plan_fields(COptions& c, RoomOptions& r, Field&& field) {
 // Assigns a value across the C/room type boundary (int <-> bool, int32_t <-> int).
 constexpr auto assign = [](auto& to, const auto& from) { to = static_cast<std::decay_t<decltype(to)>>(from); };
 
+}  // namespace
+
+namespace tw::capi {
+
 grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   grasp::HandPlanOptions out;
   out.scores = tw::capi::translate(o.scores);
@@ -118,7 +122,7 @@ grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   return out;
 }
 
-}  // namespace
+}  // namespace tw::capi
 
 extern "C" {
 

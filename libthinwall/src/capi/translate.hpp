@@ -4,6 +4,7 @@
 #include "fem/model.hpp"
 #include "fem/stiffness_map.hpp"
 #include "grasp/grasp_set.hpp"
+#include "grasp/hand_planner.hpp"
 #include "grasp/planner.hpp"
 #include "grasp/point_contacts.hpp"
 #include "mesh/build.hpp"
@@ -21,6 +22,7 @@ fem::StiffnessOptions translate(const tw_stiffness_options& o);
 score::ScoreOptions translate(const tw_score_options& o);
 grasp::RankOptions translate(const tw_rank_options& o);
 grasp::PlanOptions translate(const tw_plan_options& o);
+grasp::HandPlanOptions translate(const tw_hand_plan_options& o);  // in hand_api.cpp
 
 // Room results -> C structs (struct_size set to ours; write_struct copies what the caller has).
 tw_mesh_report to_c(const MeshReport& r);
