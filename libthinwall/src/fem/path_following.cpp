@@ -45,8 +45,10 @@ class Tracer {
   }
 
   // x = K^-1 b for the full (unsymmetric) consistent tangent: GMRES preconditioned by the
-  // factor of its symmetric part (which alone is the answer without element tangents).
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+  // factor of its symmetric part (which alone is the answer without element tangents). With a
+  // follower load and a state, K includes its load stiffness -load d(f)/du at that state
+  // (central differences of the follower load along each Krylov vector).
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0) const {
     Eigen::VectorXd x(b.size());
     factor_->solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
@@ -62,6 +64,7 @@ class Tracer {
       z.emplace_back(b.size());
       factor_->solve(v[j].data(), z[j].data());
       Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
+      if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
       for (int i = 0; i <= j; ++i) {
         h(i, j) = w.dot(v[i]);
         w -= h(i, j) * v[i];
@@ -89,19 +92,38 @@ class Tracer {
     for (int j = 0; j < used; ++j) x += y[j] * z[j];
     return x;
   }
+  // d/de f(state + e z) at e = 0 of the follower load, by central differences.
+  Eigen::VectorXd load_derivative(const ShellState& state, const Eigen::VectorXd& z) const {
+    const double size = z.lpNorm<Eigen::Infinity>();
+    if (!(size > 0)) return Eigen::VectorXd::Zero(z.size());
+    const double e = 1e-6 / size;
+    ShellState plus = state, minus = state;
+    shell_.update(plus, e * z);
+    shell_.update(minus, -e * z);
+    return (o_.follower_load(plus) - o_.follower_load(minus)) / (2 * e);
+  }
   double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
     return (a.array() * weight_.array() * b.array()).sum();
   }
 
+  // The sign of the load increment of the next arc from `from`: the load turns back only where
+  // the tangent is singular, so while the inertia is that of the previous point the previous
+  // step's sign holds; else (and on the first step) the predictor follows the previous
+  // increment. ut is the tangent displacement K^-1 f at `from`.
+  double predictor_sign(const Eigen::VectorXd& previous, double previous_dlambda, bool inertia_changed,
+                        const Eigen::VectorXd& ut) const {
+    if (!previous.size()) return 1.0;
+    if (!inertia_changed && previous_dlambda != 0) return previous_dlambda > 0 ? 1.0 : -1.0;
+    return dot(previous, ut) < 0 ? -1.0 : 1.0;
+  }
+
   // One step from `from` (whose tangent is factored). Arc length when arc > 0 (cylindrical, radius
-  // arc, predictor sign from previous), else load control by dlambda. False when it fails.
-  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous, PathPoint& out,
-            Eigen::VectorXd& increment) {
-    const Eigen::VectorXd ut0 = solve(load_at(from.state));
-    if (arc > 0) {
-      const double sign = previous.size() && dot(previous, ut0) < 0 ? -1.0 : 1.0;
-      dlambda = sign * arc / std::sqrt(dot(ut0, ut0));
-    }
+  // arc, predictor sign from predictor_sign), else load control by dlambda. False when it fails.
+  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous,
+            double previous_dlambda, bool inertia_changed, PathPoint& out, Eigen::VectorXd& increment) {
+    const Eigen::VectorXd ut0 = solve(load_at(from.state), &from.state, from.load);
+    if (arc > 0)
+      dlambda = predictor_sign(previous, previous_dlambda, inertia_changed, ut0) * arc / std::sqrt(dot(ut0, ut0));
     increment = dlambda * ut0;
     out.state = from.state;
     shell_.update(out.state, increment);
@@ -120,10 +142,10 @@ class Tracer {
       if (it == o_.max_iterations) return false;
       if (o_.full_newton || (it > 0 && norm > 0.25 * previous_residual)) {
         if (!factor_at(out.state)) return false;
-        ut = solve(reference);
+        ut = solve(reference, &out.state, out.load);
       }
       previous_residual = norm;
-      const Eigen::VectorXd ur = solve(r);
+      const Eigen::VectorXd ur = solve(r, &out.state, out.load);
       double dl = 0;
       if (arc > 0) {
         const Eigen::VectorXd base = increment + ur;
@@ -232,17 +254,25 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     double dlambda = arc_control ? 0 : std::min(size, o.final_load - from.load);
     if (!arc_control && station < o.stations.size()) dlambda = std::min(dlambda, o.stations[station] - from.load);
     double radius = arc_control ? size : 0;
+    const size_t count = r.points.size();
+    const double previous_dlambda = count > 1 ? from.load - r.points[count - 2].load : 0.0;
+    const bool inertia_changed = count > 1 && from.negative_pivots != r.points[count - 2].negative_pivots;
     // An arc-length step that would pass final_load on a rising branch lands on it by load control.
     if (arc_control && previous.size()) {
       const Eigen::VectorXd ut = tracer.solve(tracer.load_at(from.state));
-      const double predicted = from.load + (tracer.dot(previous, ut) < 0 ? -1 : 1) * size / std::sqrt(tracer.dot(ut, ut));
+      const double predicted =
+          from.load + tracer.predictor_sign(previous, previous_dlambda, inertia_changed, ut) * size / std::sqrt(tracer.dot(ut, ut));
       if (predicted > o.final_load) {
         radius = 0;
         dlambda = o.final_load - from.load;
       }
     }
     PathPoint next;
-    if (!tracer.step(from, radius, dlambda, previous, next, increment)) {
+    bool converged = tracer.step(from, radius, dlambda, previous, previous_dlambda, inertia_changed, next, increment);
+    // The corrector may settle on the arc's intersection behind the start, which retraces the
+    // path: refused like a failed step (the displacement keeps its direction through a limit point).
+    if (converged && radius > 0 && previous.size() && tracer.dot(increment, previous) < 0) converged = false;
+    if (!converged) {
       ++r.cutbacks;
       r.notes.push_back(format("step from load %.6g did not converge; cut back to %.3g of its size", from.load, 0.5));
       size *= 0.5;
