@@ -54,7 +54,7 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
     po.threads = o.threads;
     tw::capi::require_finite(o.max_deflection, fn, "options.max_deflection", false);
     if (o.max_deflection < 0)
-      throw tw::Error(TW_ERR_INVALID_ARGUMENT, std::string(fn) + ": options.max_deflection = " +
+      throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": options.max_deflection = " +
                                                    std::to_string(o.max_deflection) + " m must be >= 0 (0: no limit)");
     po.max_deflection = o.max_deflection;
     tw::report_progress(progress, user, 0.0, "pinch curve: starting");
