@@ -111,6 +111,10 @@ void hand_plan_fields(COptions& c, RoomOptions& r, Field&& field) {
 // Assigns a value across the C/room type boundary (int <-> bool, int32_t <-> int).
 constexpr auto assign = [](auto& to, const auto& from) { to = static_cast<std::decay_t<decltype(to)>>(from); };
 
+}  // namespace
+
+namespace tw::capi {
+
 grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   grasp::HandPlanOptions out;
   out.scores = tw::capi::translate(o.scores);
@@ -118,7 +122,7 @@ grasp::HandPlanOptions translate(const tw_hand_plan_options& o) {
   return out;
 }
 
-}  // namespace
+}  // namespace tw::capi
 
 extern "C" {
 
@@ -246,7 +250,9 @@ TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand
     const auto& h = get(hand, "tw_hand_plan");
     tw::capi::reset_out(out, "tw_hand_plan");
     const tw_hand_plan_options given = read_options(options, tw_hand_plan_options_default, "tw_hand_plan");
-    check_score_options(given.scores, "tw_hand_plan");
+    check_hand_plan_options(given, "tw_hand_plan");
+    if (!grasp::map_fits_model(*model->model, *map->map))
+      throw Error(Status::invalid_argument, "tw_hand_plan: the stiffness map does not live on the model's mesh");
     const auto o = translate(given);
     const auto set = grasp::plan_hand(*model->model, *map->map, h, *hand->collision, o, progress, user);
     Json result = {{"provenance", tw::json::parse(set.provenance_json, "hand plan provenance")}, {"grasps", Json::array()}};
