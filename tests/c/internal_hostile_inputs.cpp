@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "../fuzz/targets.hpp"
+#include "gripper/collision.hpp"
+#include "gripper/model.hpp"
 #include "mesh_fixtures.hpp"
 #include "thinwall/thinwall.h"
 
@@ -244,6 +246,22 @@ TEST_F(Hostile, UrdfTreesAndNumbersAreValidated) {
   const std::string latin1 = write_file("latin1.urdf", "<robot name=\"g\"><link name=\"caf\xe9\"/></robot>");
   EXPECT_EQ(tw_gripper_load(latin1.c_str(), nullptr, &gripper), TW_ERR_PARSE);
   EXPECT_NE(message().find("UTF-8"), std::string::npos) << message();
+}
+
+// A link metres across (a unit mistake or a hostile URDF) is sampled coarser, not by the hundred
+// million points (fuzz_urdf timeout): each level stays within its budget, and its radius can still
+// cover the sphere: N discs of radius rho cover the area 4 pi r^2 only if N pi rho^2 >= 4 pi r^2.
+TEST_F(Hostile, HugeGripperLinkSamplingIsBounded) {
+  const auto model = tw::gripper::parse_urdf(
+      "<robot name=\"g\"><link name=\"a\"><collision><geometry><sphere radius=\"5\"/></geometry></collision>"
+      "</link></robot>",
+      dir.string(), "huge.urdf", tw::gripper::LoadOptions{});
+  const tw::gripper::GripperCollision collision(*model);
+  ASSERT_EQ(collision.elements.size(), 1u);
+  for (const auto& level : collision.elements[0].samples) {
+    EXPECT_LE(level.points.size(), 200000u);
+    EXPECT_GE(level.radius, std::sqrt(4 * 25.0 / static_cast<double>(level.points.size())));
+  }
 }
 
 // Output: a symlink or a device node at the target is refused, never replaced or written through.

@@ -24,15 +24,32 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const Vertices& v, const Fac
   return model;
 }
 
+// At most this many sample points per level of a link's surface: a link metres across (a unit
+// mistake, or a hostile URDF) is sampled coarser instead of by the hundred million; the sample
+// radius grows with the spacing, so every bound stays conservative.
+constexpr double kMaxSamplesPerLevel = 200000;
+
 // Points on every face of a surface (each face split into m^2 similar triangles no longer than
-// spacing: every point of the face lies within spacing of a split vertex) and that radius.
+// spacing: every point of the face lies within spacing of a split vertex) and that radius. The
+// spacing widens until the count stays within kMaxSamplesPerLevel.
 void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vector<Eigen::Vector3d>& samples,
                     double& radius) {
+  std::vector<double> longest(f.rows());
   for (Eigen::Index t = 0; t < f.rows(); ++t) {
     const Eigen::Vector3d a = v.row(f(t, 0)), b = v.row(f(t, 1)), c = v.row(f(t, 2));
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int m = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    radius = std::max(radius, longest / m);
+    longest[t] = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  }
+  auto splits = [&](Eigen::Index t) { return std::max(1, static_cast<int>(std::ceil(longest[t] / spacing))); };
+  for (;;) {
+    double count = 0;
+    for (Eigen::Index t = 0; t < f.rows(); ++t) count += 0.5 * (splits(t) + 1.0) * (splits(t) + 2.0);
+    if (count <= kMaxSamplesPerLevel || count <= 3.0 * f.rows()) break;
+    spacing *= 1.5;
+  }
+  for (Eigen::Index t = 0; t < f.rows(); ++t) {
+    const Eigen::Vector3d a = v.row(f(t, 0)), b = v.row(f(t, 1)), c = v.row(f(t, 2));
+    const int m = splits(t);
+    radius = std::max(radius, longest[t] / m);
     for (int i = 0; i <= m; ++i)
       for (int j = 0; i + j <= m; ++j) samples.push_back(a + (double(i) / m) * (b - a) + (double(j) / m) * (c - a));
   }
