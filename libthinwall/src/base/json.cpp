@@ -35,6 +35,9 @@ Json parse(const std::string& text, const std::string& source, int max_depth) {
     return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(Status::parse, source + ": JSON error at offset " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // The parser's other refusals, e.g. out_of_range 406 for a number beyond double ("1e999").
+    throw Error(Status::parse, source + ": JSON error: " + e.what());
   }
 }
 

@@ -202,6 +202,19 @@ void check_collada(const std::string& path, const std::string& lower_extension) 
                                         std::to_string(i) + " (only digits and spaces)");
     }
   }
+  // The sizes and offsets assimp allocates by: a count="\xff2" sized an array of none that the
+  // values were then written into (fuzz_mesh finding). Each must be a plain unsigned decimal.
+  for (const char* name : {" count=\"", " stride=\"", " offset=\"", " set=\""}) {
+    const std::string key = name;
+    for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+      const size_t start = at + key.size(), end = text.find('"', start);
+      bool plain = end != std::string::npos && end > start && end - start <= 10;
+      for (size_t i = start; plain && i < end; ++i) plain = std::isdigit(static_cast<unsigned char>(text[i])) != 0;
+      if (!plain)
+        throw Error(Status::parse, path + ": COLLADA attribute" + key.substr(0, key.size() - 1) + " at byte " +
+                                      std::to_string(at + 1) + " is not an unsigned decimal of at most 10 digits");
+    }
+  }
 }
 
 void keep_only_importers_of_extension(Assimp::Importer& importer, const std::string& path) {
