@@ -400,7 +400,7 @@ TW_API tw_status tw_stiffness_map_partner_displacement(tw_stiffness_map map, con
 TW_API tw_status tw_stiffness_map_partner(tw_stiffness_map map, const int32_t** out);
 /* View of the nv antipode rules (tw_antipode_rule). */
 TW_API tw_status tw_stiffness_map_rule(tw_stiffness_map map, const int32_t** out);
-/* View of the nv flags (TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED). */
+/* View of the nv flags (TW_MAP_PAIRED | TW_MAP_SINGLE | TW_MAP_CLAMPED | TW_MAP_INNER | TW_MAP_SOLID). */
 TW_API tw_status tw_stiffness_map_flags(tw_stiffness_map map, const int32_t** out);
 /* View of the nv x 9 translational compliance blocks G_xx (row-major 3x3), m/N. */
 TW_API tw_status tw_stiffness_map_compliance(tw_stiffness_map map, const double** out);
