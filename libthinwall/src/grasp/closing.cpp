@@ -77,8 +77,88 @@ std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Fi
 
 double near_field(const ClosingOptions& options) { return 4 * options.tolerance; }
 
+namespace {
+
+// Closes finger f from drive 0 (the other drives as given): returns the last drive known to be
+// clear of the object and sets contact (link >= 0) when a link came within the tolerance.
+double close_finger(const gripper::Hand& hand, const gripper::GripperCollision& collision,
+                    const gripper::ObjectCollision& object, const Pose& root, double spread,
+                    const ClosingOptions& options, size_t f, std::vector<double>& drives,
+                    const std::vector<Pose>& open, HandContact& contact) {
+  const auto& model = *hand.model;
+  const auto& finger = hand.fingers[f];
+  const auto moving = moving_elements(hand, finger, collision, open);
+  double t = 0, safe = 0;  // safe: the last drive known to be clear of the object
+  contact.finger = static_cast<int>(f);
+  for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
+    drives[f] = t;
+    const auto poses = model.link_poses(hand.joint_values(spread, drives));
+    // Per element: its distance bounds the drive's safe advance; elements whose bounding sphere
+    // is too far to limit the advance or to be the nearest are skipped.
+    double gap = INFINITY, advance = INFINITY;
+    bool overlap = false;
+    int link = -1, face = -1;
+    Eigen::Vector3d on_link = Eigen::Vector3d::Zero(), on_object = Eigen::Vector3d::Zero();
+    for (const auto& m : moving) {
+      const Pose placed = root * poses[m.element->link] * m.element->origin;
+      const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
+      if (lower > gap && lower / m.speed > advance) continue;
+      const double bound = gripper::element_lower_bound(*m.element, object, placed, near_field(options));
+      if (bound > near_field(options)) {  // clear of the surface: step on the bound, no FCL query
+        advance = std::min(advance, (bound - 0.5 * options.tolerance) / m.speed);
+        continue;
+      }
+      Eigen::Vector3d near_link, near_object;
+      int near_face = -1;
+      const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);
+      if (d <= 0) {
+        overlap = true;
+        break;
+      }
+      advance = std::min(advance, (d - 0.5 * options.tolerance) / m.speed);
+      if (d < gap) {
+        gap = d, link = m.element->link, face = near_face;
+        on_link = near_link, on_object = near_object;
+      }
+    }
+    if (overlap) {  // overshot (only through the minimum step): halve back towards the safe drive
+      t = 0.5 * (safe + t);
+      continue;
+    }
+    safe = t;
+    if (gap < options.tolerance && face >= 0) {
+      contact.link = link;
+      contact.gap = gap;
+      contact.surface = surface_point(object.mesh(), face, on_object);
+      // The link point's motion while closing, from a small further turn of the drive.
+      const Eigen::Vector3d local = (root * poses[link]).inverse() * on_link;
+      drives[f] = t + 1e-3;
+      const auto ahead = model.link_poses(hand.joint_values(spread, drives));
+      const Eigen::Vector3d motion = root * ahead[link] * local - on_link;
+      contact.push = motion.norm() > 0 ? Eigen::Vector3d(motion.normalized()) : Eigen::Vector3d(-contact.surface.normal);
+      break;
+    }
+    if (t >= finger.drive_max) break;
+    t = std::min(finger.drive_max, t + std::max(advance, 1e-4));
+  }
+  drives[f] = safe;
+  return safe;
+}
+
+// True when the given links reach below the stop's ground with the hand at these link poses.
+bool below(const gripper::GripperCollision& collision, const Pose& root, const std::vector<Pose>& links,
+           const std::vector<int>& which, size_t link_count, const ClosingStop& stop) {
+  if (!std::isfinite(stop.ground)) return false;
+  std::vector<bool> mask(link_count, false);
+  for (int l : which) mask[l] = true;
+  return gripper::lowest_point(collision, root, links, stop.up, &mask) < stop.ground;
+}
+
+}  // namespace
+
 Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
-                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options) {
+                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options,
+                   const ClosingStop& stop) {
   const auto& model = *hand.model;
   const size_t fingers = hand.fingers.size();
   Closure out;
@@ -90,70 +170,23 @@ Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& c
     out.free_at_start = false;
     return out;
   }
-  std::vector<double> drives(fingers, 0.0);
-  for (size_t f = 0; f < fingers; ++f) {
-    const auto& finger = hand.fingers[f];
-    const auto moving = moving_elements(hand, finger, collision, out.links);
-    double t = 0, safe = 0;  // safe: the last drive known to be clear of the object
+  out.below_ground = below(collision, root, out.links, hand.palm_links, model.links.size(), stop);
+  size_t misses = 0;
+  for (size_t f = 0; f < fingers && !out.below_ground && !out.missing; ++f) {
     HandContact contact;
-    contact.finger = static_cast<int>(f);
-    for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
-      drives[f] = t;
-      const auto poses = model.link_poses(hand.joint_values(spread, drives));
-      // Per element: its distance bounds the drive's safe advance; elements whose bounding sphere
-      // is too far to limit the advance or to be the nearest are skipped.
-      double gap = INFINITY, advance = INFINITY;
-      bool overlap = false;
-      int link = -1, face = -1;
-      Eigen::Vector3d on_link = Eigen::Vector3d::Zero(), on_object = Eigen::Vector3d::Zero();
-      for (const auto& m : moving) {
-        const Pose placed = root * poses[m.element->link] * m.element->origin;
-        const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
-        if (lower > gap && lower / m.speed > advance) continue;
-        const double bound = gripper::element_lower_bound(*m.element, object, placed, near_field(options));
-        if (bound > near_field(options)) {  // clear of the surface: step on the bound, no FCL query
-          advance = std::min(advance, (bound - 0.5 * options.tolerance) / m.speed);
-          continue;
-        }
-        Eigen::Vector3d near_link, near_object;
-        int near_face = -1;
-        const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);
-        if (d <= 0) {
-          overlap = true;
-          break;
-        }
-        advance = std::min(advance, (d - 0.5 * options.tolerance) / m.speed);
-        if (d < gap) {
-          gap = d, link = m.element->link, face = near_face;
-          on_link = near_link, on_object = near_object;
-        }
-      }
-      if (overlap) {  // overshot (only through the minimum step): halve back towards the safe drive
-        t = 0.5 * (safe + t);
-        continue;
-      }
-      safe = t;
-      if (gap < options.tolerance && face >= 0) {
-        contact.link = link;
-        contact.gap = gap;
-        contact.surface = surface_point(object.mesh(), face, on_object);
-        // The link point's motion while closing, from a small further turn of the drive.
-        const Eigen::Vector3d local = (root * poses[link]).inverse() * on_link;
-        drives[f] = t + 1e-3;
-        const auto ahead = model.link_poses(hand.joint_values(spread, drives));
-        const Eigen::Vector3d motion = root * ahead[link] * local - on_link;
-        contact.push = motion.norm() > 0 ? Eigen::Vector3d(motion.normalized()) : Eigen::Vector3d(-contact.surface.normal);
-        out.touching[f] = 1;
-        break;
-      }
-      if (t >= finger.drive_max) break;
-      t = std::min(finger.drive_max, t + std::max(advance, 1e-4));
+    close_finger(hand, collision, object, root, spread, options, f, out.drives, out.links, contact);
+    if (contact.link >= 0) {
+      out.touching[f] = 1;
+      out.contacts.push_back(contact);
+    } else {
+      out.missing = stop.needed > 0 && fingers - ++misses < stop.needed;
     }
-    drives[f] = safe;
-    if (out.touching[f]) out.contacts.push_back(contact);
+    if (std::isfinite(stop.ground)) {
+      out.values = hand.joint_values(spread, out.drives);
+      out.below_ground = below(collision, root, model.link_poses(out.values), hand.fingers[f].links, model.links.size(), stop);
+    }
   }
-  out.drives = drives;
-  out.values = hand.joint_values(spread, drives);
+  out.values = hand.joint_values(spread, out.drives);
   out.links = model.link_poses(out.values);
   return out;
 }

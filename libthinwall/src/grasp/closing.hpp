@@ -3,6 +3,7 @@
 // drive reaches its limits; each finger stops on its own.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -45,9 +46,20 @@ struct ClosingOptions {
 // nearer ones are measured with FCL.
 double near_field(const ClosingOptions& options);
 
+// When the caller rejects a hand anyway, closing stops early (issue 12, speed): once fewer than
+// `needed` fingers can still touch, or once the palm (before any finger moves) or a closed finger
+// reaches below `ground` along the unit vector `up`.
+struct ClosingStop {
+  size_t needed = 0;
+  double ground = -INFINITY;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+};
+
 // A closed hand: drives, joint values, link poses (root frame) and the contacts found.
 struct Closure {
   bool free_at_start = true;          // false: some link touched or lay inside the object before closing
+  bool missing = false;               // stopped early: too few fingers can touch (ClosingStop::needed)
+  bool below_ground = false;          // stopped early: the palm or a closed finger is below the ground
   std::vector<double> drives;         // closing drive of each finger
   std::vector<double> values;         // every joint, mimics included
   std::vector<Pose> links;
@@ -55,8 +67,10 @@ struct Closure {
   std::vector<char> touching;         // per finger
 };
 
-// Closes every finger of the hand (root at root in the object frame, spread drive spread).
+// Closes every finger of the hand (root at root in the object frame, spread drive spread), finger
+// by finger, stopping early as `stop` says.
 Closure close_hand(const gripper::Hand& hand, const gripper::GripperCollision& collision,
-                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options);
+                   const gripper::ObjectCollision& object, const Pose& root, double spread, const ClosingOptions& options,
+                   const ClosingStop& stop = {});
 
 }  // namespace tw::grasp

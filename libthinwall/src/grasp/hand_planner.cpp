@@ -62,8 +62,9 @@ int32_t main_vertex(const SurfacePoint& p) {
   return p.vertices[k];
 }
 
-// Per-contact S_n and S_c, S_h at the grasp centre, epsilon; S_d from the given largest deformation.
-void score(const Context& c, HandGrasp& g, double largest) {
+// Per-contact S_n and S_c, S_h at the grasp centre, S_d from the given largest deformation, and
+// epsilon when asked (or when the ranking key needs it; else it stays 0).
+void score(const Context& c, HandGrasp& g, double largest, bool epsilon) {
   const auto& so = c.o.scores;
   g.S_n = g.S_c = 1;
   g.S_n_contact.clear();
@@ -83,6 +84,8 @@ void score(const Context& c, HandGrasp& g, double largest) {
   g.S_h = score::height_score(g.centre.dot(c.up), c.h_min, c.h_max, so);
   g.S_d = score::deformation_score(largest, so);
   g.S_G = g.S_d * g.S_n * g.S_c * g.S_h;
+  g.key = g.S_G;
+  if (!epsilon && c.o.epsilon_weight <= 0) return;
   WrenchSpace space;
   space.friction = c.o.friction;
   space.edges = c.o.cone_edges;
@@ -148,18 +151,21 @@ bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, 
   g.root.translation() = c.centre + (touch + c.backoffs[k.depth]) * k.direction - rotation * c.hand.palm_centre;
   g.spread = k.spread;
   g.approach = -k.direction;
-  Closure closure = close_hand(c.hand, c.collision, c.object, g.root, k.spread, c.o.closing);
+  ClosingStop stop;  // rejected anyway: closing stops early
+  stop.needed = c.o.min_contacts > 0 ? static_cast<size_t>(c.o.min_contacts) : c.hand.fingers.size();
+  stop.ground = c.ground;
+  stop.up = c.up;
+  Closure closure = close_hand(c.hand, c.collision, c.object, g.root, k.spread, c.o.closing, stop);
   if (!closure.free_at_start) {
     ++stats.rejected_start;
     return false;
   }
-  const size_t needed = c.o.min_contacts > 0 ? static_cast<size_t>(c.o.min_contacts) : c.hand.fingers.size();
-  if (closure.contacts.size() < needed) {
-    ++stats.rejected_contacts;
+  if (closure.below_ground) {
+    ++stats.rejected_ground;
     return false;
   }
-  if (gripper::lowest_point(c.collision, g.root, closure.links, c.up) < c.ground) {
-    ++stats.rejected_ground;
+  if (closure.missing || closure.contacts.size() < stop.needed) {
+    ++stats.rejected_contacts;
     return false;
   }
   if (gripper::collides(c.collision, c.object, g.root, closure.links).collides) {
@@ -184,7 +190,7 @@ bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, 
   g.drives = closure.drives;
   g.values = closure.values;
   g.contacts = std::move(closure.contacts);
-  score(c, g, own_block_deformation(c, g));
+  score(c, g, own_block_deformation(c, g), false);  // epsilon only for the shortlist
   g.estimate = g.S_G;
   ++stats.scored;
   return true;
@@ -299,7 +305,7 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
     if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
     HandGrasp g = std::move(scored[i]);
     g.deformation = deform(model, points, equal_normal_forces(points, o.scores.force));
-    score(c, g, g.deformation.largest);
+    score(c, g, g.deformation.largest, true);
     coupled.push_back(std::move(g));
     ++set.stats.coupled;
   }

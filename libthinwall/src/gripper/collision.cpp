@@ -209,9 +209,10 @@ CollisionHit collides(const GripperCollision& gripper, const ObjectCollision& ob
 }
 
 double lowest_point(const GripperCollision& gripper, const Pose& root, const std::vector<Pose>& link_poses,
-                    const Eigen::Vector3d& up) {
+                    const Eigen::Vector3d& up, const std::vector<bool>* links) {
   double lowest = INFINITY;
   for (const auto& e : gripper.elements) {
+    if (links && !(*links)[e.link]) continue;
     const Pose t = root * link_poses[e.link] * e.origin;
     if ((t * e.centre).dot(up) - e.radius >= lowest) continue;  // its bounding sphere is higher
     const Eigen::Vector3d local_up = t.linear().transpose() * up;

@@ -77,9 +77,10 @@ struct CollisionHit {
 CollisionHit collides(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,
                       const std::vector<Pose>& link_poses, const std::vector<bool>* links = nullptr);
 
-// Lowest height along the unit vector up of any gripper surface vertex (root at root, object frame).
+// Lowest height along the unit vector up of any gripper surface vertex (root at root, object frame);
+// links (optional) restricts it to those links.
 double lowest_point(const GripperCollision& gripper, const Pose& root, const std::vector<Pose>& link_poses,
-                    const Eigen::Vector3d& up);
+                    const Eigen::Vector3d& up, const std::vector<bool>* links = nullptr);
 
 // Distance between one element placed at `placed` (object frame) and the object (<= 0 when they
 // overlap), with the nearest points and the object face holding its nearest point.
