@@ -41,7 +41,7 @@ namespace {
 // down to the element's link, plus the element's farthest vertex from that link's origin).
 struct Moving {
   const gripper::CollisionElement* element;
-  double speed;
+  double speed;  // 0: the drive does not move it (a spread-only proximal link)
 };
 
 std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Finger& finger,
@@ -68,7 +68,7 @@ std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Fi
       for (auto it = from; it != at; ++it) chain += (origin_of(*(it + 1)) - origin_of(*it)).norm();
       speed += std::fabs(d.rate) * (chain + extent);
     }
-    out.push_back({&e, std::max(speed, 1e-9)});
+    out.push_back({&e, speed});
   }
   return out;
 }
@@ -90,16 +90,31 @@ double close_finger(const gripper::Hand& hand, const gripper::GripperCollision& 
   const auto moving = moving_elements(hand, finger, collision, open);
   double t = 0, safe = 0;  // safe: the last drive known to be clear of the object
   contact.finger = static_cast<int>(f);
+  // The nearest element within the tolerance among those the drive does not move: measured once.
+  double fixed_gap = INFINITY;
+  int fixed_link = -1, fixed_face = -1;
+  Eigen::Vector3d fixed_on_link = Eigen::Vector3d::Zero(), fixed_on_object = Eigen::Vector3d::Zero();
+  for (const auto& m : moving) {
+    if (m.speed > 0) continue;
+    const Pose placed = root * open[m.element->link] * m.element->origin;
+    if (gripper::element_lower_bound(*m.element, object, placed, options.tolerance) >= options.tolerance) continue;
+    Eigen::Vector3d near_link, near_object;
+    int near_face = -1;
+    const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);
+    if (d < fixed_gap)
+      fixed_gap = d, fixed_link = m.element->link, fixed_face = near_face, fixed_on_link = near_link, fixed_on_object = near_object;
+  }
   for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
     drives[f] = t;
     const auto poses = model.link_poses(hand.joint_values(spread, drives));
     // Per element: its distance bounds the drive's safe advance; elements whose bounding sphere
     // is too far to limit the advance or to be the nearest are skipped.
-    double gap = INFINITY, advance = INFINITY;
+    double gap = fixed_gap, advance = INFINITY;
     bool overlap = false;
-    int link = -1, face = -1;
-    Eigen::Vector3d on_link = Eigen::Vector3d::Zero(), on_object = Eigen::Vector3d::Zero();
+    int link = fixed_link, face = fixed_face;
+    Eigen::Vector3d on_link = fixed_on_link, on_object = fixed_on_object;
     for (const auto& m : moving) {
+      if (m.speed == 0) continue;
       const Pose placed = root * poses[m.element->link] * m.element->origin;
       const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
       if (lower > gap && lower / m.speed > advance) continue;
