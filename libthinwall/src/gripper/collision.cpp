@@ -30,7 +30,8 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const Vertices& v, const Fac
 constexpr double kMaxSamplesPerLevel = 200000;
 
 // Points on every face of a surface (each face split into m^2 similar triangles no longer than
-// spacing: every point of the face lies within spacing of a split vertex) and that radius. The
+// spacing: every point of a split triangle lies within its longest edge / sqrt(3) of one of its
+// vertices, the circumradius of an acute triangle or half the longest edge otherwise) and that radius. The
 // spacing widens until the count stays within kMaxSamplesPerLevel.
 void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vector<Eigen::Vector3d>& samples,
                     double& radius) {
@@ -49,7 +50,7 @@ void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vect
   for (Eigen::Index t = 0; t < f.rows(); ++t) {
     const Eigen::Vector3d a = v.row(f(t, 0)), b = v.row(f(t, 1)), c = v.row(f(t, 2));
     const int m = splits(t);
-    radius = std::max(radius, longest[t] / m);
+    radius = std::max(radius, longest[t] / (m * std::sqrt(3.0)));
     for (int i = 0; i <= m; ++i)
       for (int j = 0; i + j <= m; ++j) samples.push_back(a + (double(i) / m) * (b - a) + (double(j) / m) * (c - a));
   }
