@@ -1,8 +1,8 @@
 // Auto-grasp by conservative advancement: a finger's drive advances by the least, over its
 // collision elements, of the element's distance to the object divided by the element's speed
-// bound (the fastest any of its points can move per unit drive), so no step passes through the
-// surface; it stops within the tolerance or at the drive's limit. Elements farther than
-// near_field() by the object's distance field step on its lower bound without an FCL query.
+// bound (the fastest any of its points can move per unit drive); it stops within the tolerance or
+// at the drive's limit. Elements farther than near_field() by the object's distance field step on
+// its lower bound without an FCL query; nearer ones may take a Newton step (near_advance).
 #include "grasp/closing.hpp"
 
 #include <algorithm>
@@ -75,7 +75,50 @@ std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Fi
 
 }  // namespace
 
-double near_field(const ClosingOptions& options) { return 4 * options.tolerance; }
+double near_field(const ClosingOptions& options) { return 16 * options.tolerance; }
+
+double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::Vector3d& on_object,
+                    const Eigen::Vector3d& motion) {
+  return -(on_element - on_object).dot(motion) / gap;
+}
+
+double near_advance(double gap, double rate, double speed, const ClosingOptions& options) {
+  const double certified = (gap - 0.5 * options.tolerance) / speed;
+  if (!(rate > 0)) return certified;
+  const double newton = (gap - 0.25 * options.tolerance) / rate, cap = (gap + 2 * options.tolerance) / speed;
+  return std::max(certified, std::min(newton, cap));
+}
+
+StepLimits step_limits(std::vector<StepElement>& elements, const gripper::ObjectCollision& object,
+                       const ClosingOptions& options, const MotionFn& motion) {
+  StepLimits out;
+  const double near = near_field(options), margin = 0.5 * options.tolerance;
+  for (auto& e : elements)
+    e.lower = object.box().exteriorDistance(e.placed * e.element->centre) - e.element->radius;
+  std::sort(elements.begin(), elements.end(),
+            [](const StepElement& a, const StepElement& b) { return a.lower / a.speed < b.lower / b.speed; });
+  for (const auto& e : elements) {
+    // Neither able to limit the advance nor to touch: nor is any later one (sorted).
+    if ((e.lower - margin) / e.speed >= out.advance && e.lower >= options.tolerance) break;
+    const double bound = gripper::element_lower_bound(*e.element, object, e.placed, near);
+    if ((bound - margin) / e.speed >= out.advance && bound >= options.tolerance) continue;
+    if (bound > near) {  // clear of the surface: step on the bound, no FCL query
+      out.advance = std::min(out.advance, (bound - margin) / e.speed);
+      continue;
+    }
+    Eigen::Vector3d on_element, on_object;
+    int face = -1;
+    const double d = gripper::element_distance(*e.element, object, e.placed, &on_element, &on_object, &face);
+    if (d <= 0) {
+      out.overlap = true;
+      return out;
+    }
+    const double rate = motion ? closing_rate(d, on_element, on_object, motion(e, on_element)) : -1.0;
+    out.advance = std::min(out.advance, near_advance(d, rate, e.speed, options));
+    if (d < out.gap) out.gap = d, out.link = e.element->link, out.face = face, out.on_element = on_element, out.on_object = on_object;
+  }
+  return out;
+}
 
 namespace {
 
@@ -104,57 +147,45 @@ double close_finger(const gripper::Hand& hand, const gripper::GripperCollision& 
     if (d < fixed_gap)
       fixed_gap = d, fixed_link = m.element->link, fixed_face = near_face, fixed_on_link = near_link, fixed_on_object = near_object;
   }
+  // A link point's motion per unit drive at drive t (its link at `poses`), by a small further turn.
+  auto motion_of = [&](double at, const std::vector<Pose>& poses, int link, const Eigen::Vector3d& point, double turn) {
+    const Eigen::Vector3d local = (root * poses[link]).inverse() * point;
+    drives[f] = at + turn;
+    const auto ahead = model.link_poses(hand.joint_values(spread, drives));
+    drives[f] = at;
+    return Eigen::Vector3d((root * ahead[link] * local - point) / turn);
+  };
+  bool speculative = true;  // Newton steps near contact, until one overshoots
+  std::vector<StepElement> placed;
   for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
     drives[f] = t;
     const auto poses = model.link_poses(hand.joint_values(spread, drives));
-    // Per element: its distance bounds the drive's safe advance; elements whose bounding sphere
-    // is too far to limit the advance or to be the nearest are skipped.
-    double gap = fixed_gap, advance = INFINITY;
-    bool overlap = false;
-    int link = fixed_link, face = fixed_face;
-    Eigen::Vector3d on_link = fixed_on_link, on_object = fixed_on_object;
-    for (const auto& m : moving) {
-      if (m.speed == 0) continue;
-      const Pose placed = root * poses[m.element->link] * m.element->origin;
-      const double lower = object.box().exteriorDistance(placed * m.element->centre) - m.element->radius;
-      if (lower > gap && lower / m.speed > advance) continue;
-      const double bound = gripper::element_lower_bound(*m.element, object, placed, near_field(options));
-      if (bound > near_field(options)) {  // clear of the surface: step on the bound, no FCL query
-        advance = std::min(advance, (bound - 0.5 * options.tolerance) / m.speed);
-        continue;
-      }
-      Eigen::Vector3d near_link, near_object;
-      int near_face = -1;
-      const double d = gripper::element_distance(*m.element, object, placed, &near_link, &near_object, &near_face);
-      if (d <= 0) {
-        overlap = true;
-        break;
-      }
-      advance = std::min(advance, (d - 0.5 * options.tolerance) / m.speed);
-      if (d < gap) {
-        gap = d, link = m.element->link, face = near_face;
-        on_link = near_link, on_object = near_object;
-      }
-    }
-    if (overlap) {  // overshot (only through the minimum step): halve back towards the safe drive
+    placed.clear();
+    for (const auto& m : moving)
+      if (m.speed > 0) placed.push_back({m.element, root * poses[m.element->link] * m.element->origin, m.speed, 0});
+    const MotionFn motion = [&](const StepElement& e, const Eigen::Vector3d& point) {
+      return motion_of(t, poses, e.element->link, point, 1e-4);
+    };
+    StepLimits limits = step_limits(placed, object, options, speculative ? motion : MotionFn());
+    if (limits.overlap) {  // overshot (a Newton step, or the minimum step): halve back towards the safe drive
+      speculative = false;
       t = 0.5 * (safe + t);
       continue;
     }
+    if (fixed_gap < limits.gap)
+      limits.gap = fixed_gap, limits.link = fixed_link, limits.face = fixed_face, limits.on_element = fixed_on_link,
+      limits.on_object = fixed_on_object;
     safe = t;
-    if (gap < options.tolerance && face >= 0) {
-      contact.link = link;
-      contact.gap = gap;
-      contact.surface = surface_point(object.mesh(), face, on_object);
-      // The link point's motion while closing, from a small further turn of the drive.
-      const Eigen::Vector3d local = (root * poses[link]).inverse() * on_link;
-      drives[f] = t + 1e-3;
-      const auto ahead = model.link_poses(hand.joint_values(spread, drives));
-      const Eigen::Vector3d motion = root * ahead[link] * local - on_link;
-      contact.push = motion.norm() > 0 ? Eigen::Vector3d(motion.normalized()) : Eigen::Vector3d(-contact.surface.normal);
+    if (limits.gap < options.tolerance && limits.face >= 0) {
+      contact.link = limits.link;
+      contact.gap = limits.gap;
+      contact.surface = surface_point(object.mesh(), limits.face, limits.on_object);
+      const Eigen::Vector3d push = motion_of(t, poses, limits.link, limits.on_element, 1e-3);
+      contact.push = push.norm() > 0 ? Eigen::Vector3d(push.normalized()) : Eigen::Vector3d(-contact.surface.normal);
       break;
     }
     if (t >= finger.drive_max) break;
-    t = std::min(finger.drive_max, t + std::max(advance, 1e-4));
+    t = std::min(finger.drive_max, t + std::max(limits.advance, 1e-4));
   }
   drives[f] = safe;
   return safe;

@@ -1,10 +1,11 @@
 // GraspIt-style closing of a hand (issue 12): from a pre-grasp pose each finger turns its drive by
-// conservative advancement on FCL distances until one of its links touches the object or the
+// conservative advancement (Newton steps near contact) until one of its links touches the object or the
 // drive reaches its limits; each finger stops on its own.
 #pragma once
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "gripper/collision.hpp"
@@ -45,6 +46,45 @@ struct ClosingOptions {
 // Elements whose distance-field bound exceeds this (4 tolerances) advance on the bound alone;
 // nearer ones are measured with FCL.
 double near_field(const ClosingOptions& options);
+
+// How fast the gap between an element and the object closes per unit drive (or translation): the
+// motion of the element's nearest point against the unit vector from the object's nearest point.
+double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::Vector3d& on_object,
+                    const Eigen::Vector3d& motion);
+
+// The advance near contact (FCL distance gap): the Newton step that would leave a quarter of the
+// tolerance at the closing rate, at least the certified one (gap over the speed bound) and at most
+// the one that could carry the element two tolerances past the surface (an overshoot is detected
+// as an overlap and halved back; rate <= 0: certified only).
+double near_advance(double gap, double rate, double speed, const ClosingOptions& options);
+
+// A moving collision element placed for one step: its pose (object frame), speed bound (how far
+// any of its points moves per unit of the step's parameter) and, set by step_limits, the lower
+// bound of its bounding sphere's distance to the object's box.
+struct StepElement {
+  const gripper::CollisionElement* element;
+  Pose placed;
+  double speed;
+  double lower;
+};
+
+// A point's motion per unit of the step's parameter (an empty function: certified steps only).
+using MotionFn = std::function<Eigen::Vector3d(const StepElement&, const Eigen::Vector3d&)>;
+
+// What one step found: the advance allowed, an overlap, the nearest element within the near
+// field (its link, gap, object face and nearest points).
+struct StepLimits {
+  double advance = INFINITY, gap = INFINITY;
+  bool overlap = false;
+  int link = -1, face = -1;
+  Eigen::Vector3d on_element = Eigen::Vector3d::Zero(), on_object = Eigen::Vector3d::Zero();
+};
+
+// The step of conservative advancement (Newton steps near contact when motion is given): elements
+// in order of their bounding spheres' reach, distance-field bounds first, FCL distances within the
+// near field, and none measured that can neither limit the advance nor touch.
+StepLimits step_limits(std::vector<StepElement>& elements, const gripper::ObjectCollision& object,
+                       const ClosingOptions& options, const MotionFn& motion);
 
 // When the caller rejects a hand anyway, closing stops early (issue 12, speed): once fewer than
 // `needed` fingers can still touch, or once the palm (before any finger moves) or a closed finger

@@ -114,20 +114,25 @@ double own_block_deformation(const Context& c, const HandGrasp& g) {
 // centre from the object's centre along direction (NaN: it never touched).
 double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std::vector<Pose>& links,
                    const Eigen::Vector3d& direction) {
-  double s = c.radius + c.reach + 0.01;
+  double s = c.radius + c.reach + 0.01, safe = s;
+  bool speculative = true;  // Newton steps near contact (closing.hpp), until one overshoots
+  const MotionFn motion = [&](const StepElement&, const Eigen::Vector3d&) { return Eigen::Vector3d(-direction); };
+  std::vector<StepElement> placed;
   for (int step = 0; step < 200 && s > -c.radius; ++step) {
     Pose root = Pose::Identity();
     root.linear() = rotation;
     root.translation() = c.centre + s * direction - rotation * c.hand.palm_centre;
-    double gap = INFINITY;  // to the nearest element, skipping those whose bounding sphere is farther
-    for (const auto& e : c.collision.elements) {
-      const Pose placed = root * links[e.link] * e.origin;
-      if (c.object.box().exteriorDistance(placed * e.centre) - e.radius > gap) continue;
-      const double bound = gripper::element_lower_bound(e, c.object, placed, near_field(c.o.closing));
-      gap = std::min(gap, bound > near_field(c.o.closing) ? bound : gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
+    placed.clear();
+    for (const auto& e : c.collision.elements) placed.push_back({&e, root * links[e.link] * e.origin, 1.0, 0});
+    const StepLimits limits = step_limits(placed, c.object, c.o.closing, speculative ? motion : MotionFn());
+    if (limits.overlap) {  // a Newton step overshot: halve back towards the last free distance
+      speculative = false;
+      s = 0.5 * (s + safe);
+      continue;
     }
-    if (gap < c.o.closing.tolerance) return s;
-    s -= gap - 0.5 * c.o.closing.tolerance;
+    safe = s;
+    if (limits.gap < c.o.closing.tolerance) return s;
+    s -= limits.advance;
   }
   return NAN;
 }
