@@ -10,6 +10,7 @@
 #include "capi/option_checks.hpp"
 #include "grasp/ferrari_canny.hpp"
 #include "grasp/hand_planner.hpp"
+#include "io/provenance.hpp"
 
 using namespace tw;
 using namespace tw::capi;
@@ -255,7 +256,7 @@ TW_API tw_status tw_hand_plan(tw_model model, tw_stiffness_map map, tw_hand hand
       throw Error(Status::invalid_argument, "tw_hand_plan: the stiffness map does not live on the model's mesh");
     const auto o = translate(given);
     const auto set = grasp::plan_hand(*model->model, *map->map, h, *hand->collision, o, progress, user);
-    Json result = {{"provenance", tw::json::parse(set.provenance_json, "hand plan provenance")}, {"grasps", Json::array()}};
+    Json result = {{"provenance", io::hand_plan_provenance(*model->model, h, o, set)}, {"grasps", Json::array()}};
     for (const auto& g : set.grasps) result["grasps"].push_back(grasp_json(h, g));
     auto handle = std::make_unique<tw_hand_grasp_set_s>();
     handle->json = tw::json::dump(result);

@@ -4,10 +4,12 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "capi/guard.hpp"
 #include "capi/translate.hpp"
 #include "capi/handles.hpp"
+#include "io/provenance.hpp"
 #include "io/twmap.hpp"
 
 namespace {
@@ -34,7 +36,8 @@ tw_status view(tw_stiffness_map map, const T** out, const char* function, Get ge
   return tw::capi::view_of(map, out, function, map_of, get);
 }
 
-// Checks per-vertex stiffness values and partners, then builds the map (fem::map_from_stiffness).
+// Checks per-vertex stiffness values and partners, then builds the map (fem::map_from_stiffness)
+// with its provenance.
 tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* stiffness, const int32_t* partner,
                                          double force) {
   const char* fn = "tw_stiffness_map_from_arrays";
@@ -49,9 +52,11 @@ tw::fem::StiffnessMapPtr map_from_arrays(const tw::MeshPtr& mesh, const double* 
                                                std::to_string(partner[v]) + " must be -1 or another vertex of the " +
                                                std::to_string(nv) + "-vertex mesh");
   }
-  return tw::fem::map_from_stiffness(mesh, std::vector<double>(stiffness, stiffness + nv),
-                                     partner ? std::vector<int32_t>(partner, partner + nv) : std::vector<int32_t>(),
-                                     force);
+  auto map = tw::fem::map_from_stiffness(mesh, std::vector<double>(stiffness, stiffness + nv),
+                                         partner ? std::vector<int32_t>(partner, partner + nv) : std::vector<int32_t>(),
+                                         force);
+  map->provenance_json = tw::io::array_map_provenance(*mesh, force);
+  return map;
 }
 
 // The caller's options over the defaults, checked and translated for the fem room.
@@ -79,7 +84,10 @@ TW_API tw_status tw_stiffness_map_compute(tw_model model, const tw_stiffness_opt
     const char* fn = "tw_stiffness_map_compute";
     tw::capi::reset_out(out, fn);
     const tw::fem::Model& m = tw::capi::model_of(model, fn);
-    publish(tw::fem::compute_stiffness_map(m, stiffness_options(options, fn), progress, user), out);
+    const tw::fem::StiffnessOptions o = stiffness_options(options, fn);
+    auto map = tw::fem::compute_stiffness_map(m, o, progress, user);
+    map->provenance_json = tw::io::map_provenance(m, o);
+    publish(std::move(map), out);
   });
 }
 

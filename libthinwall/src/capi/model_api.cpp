@@ -1,5 +1,6 @@
 // tw_material_*, tw_model_*: argument checks and handle ownership around fem/model.hpp.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capi/guard.hpp"
@@ -9,6 +10,7 @@
 #include "fem/model.hpp"
 #include "fem/reference_unit.hpp"
 #include "fem/surface_model.hpp"
+#include "io/provenance.hpp"
 
 namespace {
 
@@ -94,7 +96,10 @@ TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, 
     surface.surface = o.surface;
     surface.measured_thickness = o.measured_thickness != 0;
     tw::capi::translate_walls(o.walls, "tw_model_create", "options.walls", surface.walls, surface.midsurface);
-    tw::fem::ModelPtr model = tw::fem::build_surface_model(mesh->mesh, tw::capi::translate(o), surface, progress, user);
+    const tw::fem::ModelOptions model_options = tw::capi::translate(o);
+    tw::fem::SurfaceModel built = tw::fem::build_surface_model(mesh->mesh, model_options, surface, progress, user);
+    built.model->provenance_json = tw::io::model_provenance(built, model_options, surface);
+    tw::fem::ModelPtr model = std::move(built.model);
     *out = new tw_model_s{model, tw_mesh_s{model->mesh}};
   });
 }

@@ -7,6 +7,7 @@
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/planner.hpp"
+#include "io/provenance.hpp"
 
 using namespace tw;
 using namespace tw::capi;
@@ -37,8 +38,11 @@ TW_API tw_status tw_plan(tw_stiffness_map map, tw_gripper gripper, const tw_plan
     tw::capi::reset_out(out, "tw_plan");
     const auto o = read_options(options, tw_plan_options_default, "tw_plan");
     check_plan_options(o, "tw_plan");
-    auto set = std::make_shared<const grasp::GraspSet>(
-        grasp::plan(*map->map, *gripper->gripper, *gripper->collision, translate(o), progress, user));
+    const grasp::PlanOptions plan_options = translate(o);
+    grasp::PlanStats stats;
+    auto set = std::make_shared<grasp::GraspSet>(
+        grasp::plan(*map->map, *gripper->gripper, *gripper->collision, plan_options, progress, user, &stats));
+    set->provenance_json = io::plan_provenance(*map->map, *gripper->gripper, plan_options, stats, set->grasps.size());
     *out = new tw_grasp_set_s(std::move(set));
   });
 }

@@ -9,6 +9,7 @@
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/point_contacts.hpp"
+#include "io/provenance.hpp"
 #include "score/scores.hpp"
 
 using tw::capi::guard;
@@ -73,7 +74,10 @@ TW_API tw_status tw_rank_point_contacts(tw_stiffness_map map, const tw_rank_opti
     if (options && options->struct_size >= offsetof(tw_rank_options, scores) + sizeof(tw_score_options))
       o.scores = tw::capi::read_options(&options->scores, tw_score_options_default, "tw_rank_point_contacts");
     tw::capi::check_rank_options(o, "tw_rank_point_contacts");
-    auto set = std::make_shared<const tw::grasp::GraspSet>(tw::grasp::rank_point_contacts(*map->map, tw::capi::translate(o)));
+    const tw::grasp::RankOptions rank = tw::capi::translate(o);
+    tw::grasp::RankStats stats;
+    auto set = std::make_shared<tw::grasp::GraspSet>(tw::grasp::rank_point_contacts(*map->map, rank, &stats));
+    set->provenance_json = tw::io::point_contact_provenance(*map->map, rank, stats, set->grasps.size());
     *out = new tw_grasp_set_s(std::move(set));
   });
 }

@@ -8,12 +8,10 @@
 #include <cstdio>
 #include <functional>
 #include <numeric>
-#include <sstream>
 
 #include <Eigen/Geometry>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "base/parallel.hpp"
 #include "fem/assembly.hpp"
 #include "mesh/raycast.hpp"
@@ -108,16 +106,6 @@ std::vector<double> resolve_thickness(const ModelOptions& o, int32_t nv) {
   return t;
 }
 
-// 64-bit FNV-1a of the thickness field, as 16 hex digits.
-std::string field_hash(const std::vector<double>& values) {
-  uint64_t h = 1469598103934665603ull;
-  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-  for (size_t i = 0; i < values.size() * sizeof(double); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
-
 // Translational rows [I, -[x - centre]x] of the six rigid-body modes at vertex v.
 Eigen::Matrix<double, 3, 6> rigid_rows(const Mesh& mesh, const RigidModes& r, int32_t v) {
   const Eigen::Vector3d d = mesh.vertices.row(v).transpose() - r.centre;
@@ -183,33 +171,6 @@ void check_pieces(const Mesh& mesh, const Model& model, int fixture) {
                                        vertex_text(mesh, example[p]) +
                                        ") does not touch the base clamp; it would float free (remove it, "
                                        "or use the free fixture on each piece)");
-}
-
-std::string provenance(const Model& m, const ModelOptions& o, double base_tolerance) {
-  static const char* pinch_names[] = {"normal", "horizontal", "auto"};
-  const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());
-  std::ostringstream element;
-  element.precision(17);
-  element << "DKT + ANDES membrane (beta0 " << shell_drilling_beta0 << ")";
-  json::Json p;
-  p["library_version"] = TW_LIBRARY_VERSION;
-  p["mesh_hash"] = m.mesh->hash;
-  p["material"] = m.material.name;
-  p["youngs_modulus"] = m.material.youngs_modulus;
-  p["poisson_ratio"] = m.material.poisson_ratio;
-  p["thickness_min"] = *range.first;
-  p["thickness_max"] = *range.second;
-  p["thickness_hash"] = field_hash(m.thickness);
-  p["fixture"] = m.fixture == kFixtureFree ? "free" : "base";
-  p["up"] = {m.up.x(), m.up.y(), m.up.z()};
-  p["base_tolerance"] = base_tolerance;
-  p["antipodes"] = {{"pinch", o.antipodes.pinch >= 0 && o.antipodes.pinch <= 2 ? pinch_names[o.antipodes.pinch] : "?"},
-                    {"up", {o.antipodes.up[0], o.antipodes.up[1], o.antipodes.up[2]}},
-                    {"min_distance", o.antipodes.min_distance},
-                    {"max_angle_deg", o.antipodes.max_angle_deg},
-                    {"max_pinch_width", o.antipodes.max_pinch_width}};  // null (infinite): no limit
-  p["element"] = element.str();
-  return json::dump(p);
 }
 
 // Inertia relief data of the free fixture: masses, centre, A^-1, six solves for Q, B.
@@ -386,7 +347,7 @@ std::shared_ptr<Model> build_model(MeshPtr mesh, const ModelOptions& o, Progress
   const auto range = std::minmax_element(m.thickness.begin(), m.thickness.end());
   info.min_thickness = *range.first;
   info.max_thickness = *range.second;
-  m.provenance_json = provenance(m, o, m.fixture == kFixtureBase ? tolerance : 0.0);
+  m.base_tolerance = m.fixture == kFixtureBase ? tolerance : 0.0;
   report_progress(progress, user, 1.0, "model: done");
   return model;
 }

@@ -104,6 +104,7 @@ struct Model {
   int fixture = kFixtureBase;
   Eigen::Vector3d up{0, 0, 1};
   std::vector<char> clamped;       // per vertex
+  double base_tolerance = 0;       // clamp band used (m): the resolved option, 0 for the free fixture
   // First of the six equation numbers (ux uy uz rx ry rz) of each vertex in the reduced system,
   // -1 for a clamped vertex. Translation k of vertex v is equation dof_start[v] + k.
   std::vector<int32_t> dof_start;
@@ -112,7 +113,7 @@ struct Model {
   std::unique_ptr<SparseCholesky> factor;
   std::optional<RigidModes> rigid; // set for the free fixture only
   ModelInfo info;
-  std::string provenance_json;     // material, thickness, fixture, options, mesh hash, version
+  std::string provenance_json;     // attached by capi (io/provenance.hpp): inputs, options, version
   std::shared_ptr<const SurfaceTransfer> transfer;  // set when the model lives on a mid-surface
 
   int32_t equations() const { return factor ? factor->size() : 0; }

@@ -9,7 +9,6 @@
 #include <limits>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "base/parallel.hpp"
 
 namespace tw::fem {
@@ -17,10 +16,6 @@ namespace tw::fem {
 namespace {
 
 using Block = Eigen::Matrix3d;
-
-const char* method_name(int method) {
-  return method == kMapBlockedSolves ? "blocked_solves" : "selected_inversion";
-}
 
 // One load case per vertex of the map's mesh: the model vertices x and y (-1 none) loaded
 // together, the map vertex's partner and rule, and extra flags (kMapInner, kMapSolid).
@@ -159,25 +154,16 @@ Blocks blocks_by_blocked_solves(const Model& model, const std::vector<LoadCase>&
   return out;
 }
 
-// The model's provenance JSON object with the map's force and method appended.
-std::string provenance_of(const Model& model, double force, int method, int block_size) {
-  json::Json p = model.provenance_json.empty() ? json::Json::object()
-                                               : json::parse(model.provenance_json, "model provenance");
-  if (!p.is_object()) p = json::Json::object();
-  p["force"] = force;
-  p["method"] = method_name(method);
-  if (method == kMapBlockedSolves) p["block_size"] = block_size;
-  return json::dump(p);
-}
-
 }  // namespace
 
-StiffnessMapPtr compute_stiffness_map(const Model& model, const StiffnessOptions& options,
+int map_method(int requested) { return requested == kMapAuto ? kMapSelectedInversion : requested; }
+
+std::shared_ptr<StiffnessMap> compute_stiffness_map(const Model& model, const StiffnessOptions& options,
                                       ProgressFn progress, void* user) {
   const double force = options.force;
   if (!std::isfinite(force) || !(force > 0))
     throw Error(Status::invalid_argument, "stiffness map: force " + std::to_string(force) + " N must be positive and finite");
-  const int method = options.method == kMapAuto ? kMapSelectedInversion : options.method;
+  const int method = map_method(options.method);
   if (method != kMapSelectedInversion && method != kMapBlockedSolves)
     throw Error(Status::invalid_argument, "stiffness map: method " + std::to_string(options.method) +
                                              " is not a tw_map_method (0 auto, 1 selected inversion, 2 blocked solves)");
@@ -249,12 +235,11 @@ StiffnessMapPtr compute_stiffness_map(const Model& model, const StiffnessOptions
     }
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(map->compliance.data() + 9 * size_t(v)) = gxx;
   }
-  map->provenance_json = provenance_of(model, force, method, options.block_size);
   report_progress(progress, user, 1.0, "stiffness map: done");
   return map;
 }
 
-StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
+std::shared_ptr<StiffnessMap> map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
                                    const std::vector<int32_t>& partner, double force) {
   const int32_t nv = mesh->vertex_count();
   auto map = std::make_shared<StiffnessMap>();
@@ -283,12 +268,6 @@ StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double
       Eigen::Map<Eigen::Vector3d>(map->partner_displacement.data() + 3 * size_t(v)) =
           -(force / stiffness[y]) * mesh->normals.row(y).transpose();
   }
-  json::Json p;
-  p["source"] = "arrays";
-  p["mesh_hash"] = mesh->hash;
-  p["library_version"] = TW_LIBRARY_VERSION;
-  p["force"] = force;
-  map->provenance_json = json::dump(p);
   return map;
 }
 

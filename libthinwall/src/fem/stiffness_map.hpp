@@ -32,18 +32,21 @@ struct StiffnessMap {
   std::vector<int32_t> rule;                 // nv, AntipodeRule
   std::vector<int32_t> flags;                // nv, MapFlag bits
   std::vector<double> compliance;            // nv x 9, G_xx
-  std::string provenance_json;
+  std::string provenance_json;               // attached by capi (io/provenance.hpp)
 };
 
 using StiffnessMapPtr = std::shared_ptr<const StiffnessMap>;
 
+// The method a requested one resolves to (auto: selected inversion).
+int map_method(int requested);
+
 // Computes the map from the model's one factorization (selected inversion, or blocked solves).
-StiffnessMapPtr compute_stiffness_map(const Model& model, const StiffnessOptions& options,
+std::shared_ptr<StiffnessMap> compute_stiffness_map(const Model& model, const StiffnessOptions& options,
                                       ProgressFn progress, void* user);
 
 // A map from per-vertex stiffness s (N/m, checked by the caller: > 0, +inf = clamped) and
 // partners (empty = none): u = -(F / s) n, G = (1 / s) n n^T, e.g. from an external FEM result.
-StiffnessMapPtr map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
+std::shared_ptr<StiffnessMap> map_from_stiffness(const MeshPtr& mesh, const std::vector<double>& stiffness,
                                    const std::vector<int32_t>& partner, double force);
 
 }  // namespace tw::fem

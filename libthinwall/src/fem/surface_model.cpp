@@ -4,19 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-
+#include <utility>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "mesh/neighbours.hpp"
 #include "mesh/raycast.hpp"
 
 namespace tw::fem {
 namespace {
-
-const char* surface_name(int surface) {
-  return surface == kSurfaceMidsurface ? "midsurface" : surface == kSurfaceAsIs ? "as_is" : "auto";
-}
 
 // Share of the paired area whose partner lies within a wall (as-is model; vertices with an
 // opposite face within max_wall, on a solid-walled mesh or not): the pinch of the wall against
@@ -31,29 +26,6 @@ double self_pinch_share(const Mesh& mesh, const Model& model, const WallAnalysis
       within += mesh.areas[v];
   }
   return paired > 0 ? within / paired : 0.0;
-}
-
-// The model's provenance with the surface model and the measured wall added.
-std::string with_surface(const std::string& provenance, const Model& model, const WallAnalysis& walls,
-                         const SurfaceSettings& s, const Mesh& user_mesh) {
-  json::Json j = json::parse(provenance, "model provenance");
-  j["surface"] = {{"model", surface_name(model.info.surface)},
-                  {"requested", surface_name(s.surface)},
-                  {"wall_summary", walls.summary},
-                  {"wall_warning", walls.warning},
-                  {"wall_median", walls.median},
-                  {"wall_p10", walls.p10},
-                  {"wall_p90", walls.p90},
-                  {"wall_share", walls.wall_share},
-                  {"max_wall", s.walls.max_wall},
-                  {"measured_thickness", s.measured_thickness},
-                  {"self_pinch_share", model.info.self_pinch_share}};
-  if (model.transfer) {
-    j["surface"]["midsurface_hash"] = model.mesh->hash;
-    j["surface"]["midsurface_vertices"] = model.mesh->vertex_count();
-    j["mesh_hash"] = user_mesh.hash;  // the map lives on the user's mesh
-  }
-  return json::dump(j);
 }
 
 // Per mid-surface vertex: the user's thickness field at the nearest outer-face vertex.
@@ -114,14 +86,14 @@ MidSurface midsurface_of(const Mesh& mesh, const WallAnalysis& walls, const Surf
 
 }  // namespace
 
-ModelPtr build_surface_model(MeshPtr mesh, const ModelOptions& options, const SurfaceSettings& s,
-                             ProgressFn progress, void* user) {
+SurfaceModel build_surface_model(MeshPtr mesh, const ModelOptions& options, const SurfaceSettings& s,
+                                 ProgressFn progress, void* user) {
   if (s.surface != kSurfaceAuto && s.surface != kSurfaceAsIs && s.surface != kSurfaceMidsurface)
     throw Error(Status::invalid_argument, "model: surface = " + std::to_string(s.surface) +
                                              " is not auto (0), as_is (1) or midsurface (2)");
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
     throw Error(Status::mesh, "model: the mesh has no triangles");
-  const WallAnalysis walls = analyse_walls(*mesh, s.walls);
+  WallAnalysis walls = analyse_walls(*mesh, s.walls);
   const bool on_mid = s.surface == kSurfaceMidsurface || (s.surface == kSurfaceAuto && walls.solid_walled);
   std::shared_ptr<Model> model;
   if (!on_mid) {
@@ -156,8 +128,7 @@ ModelPtr build_surface_model(MeshPtr mesh, const ModelOptions& options, const Su
   }
   model->info.wall_median = walls.solid_walled ? walls.median : 0.0;
   model->info.wall_share = walls.solid_walled ? walls.wall_share : 0.0;
-  model->provenance_json = with_surface(model->provenance_json, *model, walls, s, *mesh);
-  return model;
+  return {std::move(model), std::move(walls)};
 }
 
 }  // namespace tw::fem

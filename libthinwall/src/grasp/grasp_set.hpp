@@ -52,7 +52,7 @@ struct Grasp {
 // Grasps best first, with the provenance of how they were found.
 struct GraspSet {
   std::vector<Grasp> grasps;
-  std::string provenance_json;
+  std::string provenance_json;  // attached by capi (io/provenance.hpp)
 };
 
 using GraspSetPtr = std::shared_ptr<const GraspSet>;

@@ -10,7 +10,6 @@
 #include <Eigen/Geometry>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "base/parallel.hpp"
 #include "grasp/ferrari_canny.hpp"
 #include "grasp/grasp_set.hpp"
@@ -291,9 +290,9 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   // The shortlist (suppressed on the estimate) through the full coupling, then the final order.
   sort_by_key(scored);
   const int32_t top = o.top > 0 ? o.top : static_cast<int32_t>(scored.size());
-  const int32_t shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
+  set.shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
   std::vector<HandGrasp> coupled;
-  for (size_t i : suppress(scored, o, shortlist)) {
+  for (size_t i : suppress(scored, o, set.shortlist)) {
     std::vector<SurfacePoint> points;
     for (const auto& contact : scored[i].contacts) points.push_back(contact.surface);
     if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
@@ -306,28 +305,6 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   sort_by_key(coupled);
   for (size_t i : suppress(coupled, o, o.top)) set.grasps.push_back(std::move(coupled[i]));
 
-  json::Json p;
-  p["planner"] = "hand";
-  p["library_version"] = TW_LIBRARY_VERSION;
-  p["mesh_hash"] = mesh.hash;
-  p["hand"] = {{"name", hand.model->name}, {"urdf", hand.model->source}, {"config", hand.config_path},
-               {"derivation", hand.derivation}, {"fingers", hand.fingers.size()}};
-  p["options"] = {{"approaches", o.approaches}, {"rolls", o.rolls}, {"spreads", o.spreads}, {"depths", o.depths},
-                  {"clearance", o.clearance}, {"standoff", o.standoff}, {"tolerance", o.closing.tolerance},
-                  {"palm_contact", o.palm_contact}, {"min_contacts", o.min_contacts}, {"friction", o.friction},
-                  {"cone_edges", o.cone_edges}, {"epsilon_weight", o.epsilon_weight}, {"top", o.top},
-                  {"nms_distance", o.nms_distance}, {"nms_angle_deg", o.nms_angle_deg}, {"shortlist", shortlist},
-                  {"seed", o.seed}, {"ground", o.ground}, {"force", o.scores.force}, {"forces", "equal_normal"}};
-  p["poses"] = set.stats.poses;
-  p["rejected_start"] = set.stats.rejected_start;
-  p["rejected_contacts"] = set.stats.rejected_contacts;
-  p["rejected_ground"] = set.stats.rejected_ground;
-  p["rejected_collision"] = set.stats.rejected_collision;
-  p["scored"] = set.stats.scored;
-  p["coupled"] = set.stats.coupled;
-  p["kept"] = set.grasps.size();
-  p["model"] = json::parse(model.provenance_json, "model provenance");
-  set.provenance_json = json::dump(p);
   report_progress(progress, user, 1.0, "hand: done");
   return set;
 }

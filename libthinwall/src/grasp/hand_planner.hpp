@@ -57,11 +57,11 @@ struct HandPlanStats {
          scored = 0, coupled = 0;
 };
 
-// Grasps best first and the provenance (JSON).
+// Grasps best first and what the planner did (capi makes the provenance of it: io/provenance.hpp).
 struct HandGraspSet {
   std::vector<HandGrasp> grasps;
   HandPlanStats stats;
-  std::string provenance_json;
+  int32_t shortlist = 0;  // candidates scored through the full coupling (options.shortlist resolved)
 };
 
 // True when the map lives on the mesh the hand planner plans on (the model's, or for a mid-surface

@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <mutex>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "base/parallel.hpp"
 #include "grasp/point_contacts.hpp"
 #include "mesh/neighbours.hpp"
@@ -23,49 +21,6 @@ using gripper::Pose;
 
 // Largest offset (m) of a partner vertex from the normals' line for the mean-normal closing axis.
 constexpr double kObliquePartner = 0.003;
-
-// Why the plan may miss grasps the gripper could make: a map whose model left pinches wider than
-// its max_pinch_width unpaired, planned with a gripper that opens wider (JSON array of messages).
-json::Json pinch_width_warnings(const fem::StiffnessMap& map, const gripper::Gripper& gripper) {
-  json::Json warnings = json::Json::array();
-  json::Json provenance;
-  try {
-    provenance = json::parse(map.provenance_json, "stiffness map provenance");
-  } catch (const Error&) {
-    return warnings;  // a map without readable provenance gives no hint
-  }
-  const json::Json* antipodes = json::find(provenance, "antipodes");
-  const json::Json* width = antipodes ? json::find(*antipodes, "max_pinch_width") : nullptr;
-  if (!width || !width->is_number() || !(gripper.width_max > width->get<double>())) return warnings;
-  char text[320];
-  std::snprintf(text, sizeof text,
-                "the gripper opens to %.4g m, wider than the map's max_pinch_width %.4g m: vertices whose pinch is "
-                "wider than %.4g m are not paired in the map (rebuild the model with max_pinch_width >= %.4g m)",
-                gripper.width_max, width->get<double>(), width->get<double>(), gripper.width_max);
-  warnings.push_back(text);
-  return warnings;
-}
-
-// The plan's provenance: inputs, options and counts, with the point-contact ranking's inside.
-json::Json provenance(const Mesh& mesh, const gripper::Gripper& gripper, const plugin::ContactModel& contact,
-                      const std::string& contact_config, const PlanOptions& o, double step, const PlanStats& stats,
-                      size_t kept, const json::Json& warnings, const std::string& point_contacts) {
-  const json::Json config = gripper.config_path.empty() ? json::Json() : json::Json(gripper.config_path);
-  return {{"planner", "gripper"}, {"library_version", TW_LIBRARY_VERSION}, {"mesh_hash", mesh.hash},
-          {"gripper", {{"name", gripper.model->name}, {"urdf", gripper.model->source}, {"config", config},
-                       {"width_min", gripper.width_min}, {"width_max", gripper.width_max}}},
-          {"contact_model", {{"name", contact.library().name()}, {"path", contact.library().path()},
-                             {"abi_version", contact.library().table().abi_version}, {"config", contact_config}}},
-          {"seed", o.seed}, {"approaches", o.approaches}, {"pregrasp_margin", o.pregrasp_margin},
-          {"approach_distance", o.approach_distance}, {"approach_step", step},
-          {"contact_clearance", o.contact_clearance}, {"max_pairs", o.max_pairs}, {"pairs", stats.pairs},
-          {"pairs_evaluated", stats.pairs_evaluated}, {"poses_checked", stats.poses_checked},
-          {"rejected_pregrasp", stats.rejected_pregrasp}, {"rejected_ground", stats.rejected_ground},
-          {"ground", bool(o.ground)}, {"rejected_closed", stats.rejected_closed},
-          {"rejected_approach", stats.rejected_approach}, {"collision_free", stats.collision_free},
-          {"collision_seconds", stats.collision_seconds}, {"kept", kept}, {"warnings", warnings},
-          {"point_contacts", json::parse(point_contacts, "point-contact provenance")}};
-}
 
 // splitmix64: a seeded, platform-independent hash for the per-pair approach phase.
 uint64_t mix(uint64_t x) {
@@ -303,7 +258,8 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
   rank.nms_distance = 0;
   rank.feasible_only = 0;
   rank.max_width = gripper.width_max;
-  const GraspSet pairs = rank_point_contacts(map, rank);
+  RankStats pair_stats;
+  const GraspSet pairs = rank_point_contacts(map, rank, &pair_stats);
   // The gripper changes only S_n (<= min(1, w_n) per finger): an upper bound of each pair's S_G.
   const double s_n_max = std::min(1.0, o.rank.scores.w_n);
   std::vector<std::pair<double, size_t>> order;
@@ -334,6 +290,12 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
 
   PlanStats stats;
   stats.pairs = order.size();
+  stats.approach_step = step;
+  stats.contact = {contact.library().name(), contact.library().path(), contact.library().table().abi_version,
+                   contact_config};
+  stats.pair_options = rank;
+  stats.pair_stats = pair_stats;
+  stats.pair_kept = pairs.grasps.size();
   std::vector<Grasp> evaluated;
   std::vector<size_t> kept;
   std::vector<const GraspValues*> sorted;
@@ -372,8 +334,6 @@ GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper, con
 
   GraspSet set;
   for (size_t k : kept) set.grasps.push_back(evaluated[k]);
-  set.provenance_json = json::dump(provenance(mesh, gripper, contact, contact_config, o, step, stats, set.grasps.size(),
-                                               pinch_width_warnings(map, gripper), pairs.provenance_json));
   if (stats_out) *stats_out = stats;
   report_progress(progress, user, 1.0, "done");
   return set;

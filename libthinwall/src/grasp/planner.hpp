@@ -29,15 +29,28 @@ struct PlanOptions {
   int ground = 1;                  // 1: the gripper may not reach below the object's lowest point
 };
 
-// Counts of what the planner did, for the provenance and the benchmark.
+// Identity of the contact plugin a plan used.
+struct PluginIdentity {
+  std::string name, path;
+  uint32_t abi_version = 0;
+  std::string config;  // the JSON settings it was created with ("" = its defaults)
+};
+
+// What the planner did, for the provenance (io/provenance.hpp) and the benchmark.
 struct PlanStats {
   size_t pairs = 0, pairs_evaluated = 0, poses_checked = 0, rejected_pregrasp = 0, rejected_approach = 0,
          rejected_closed = 0, rejected_ground = 0, collision_free = 0;
   double collision_seconds = 0;  // CPU time summed over threads spent in collision checks
+  double approach_step = 0;      // spacing of the approach poses used (options.approach_step resolved)
+  PluginIdentity contact;        // the contact model used
+  RankOptions pair_options;      // the point-contact ranking the pairs came from,
+  RankStats pair_stats;          // its counts
+  size_t pair_kept = 0;          // and the pairs it returned
 };
 
 // Plans ranked gripper poses on a map; deterministic for a given seed (any thread count). The
-// options are checked by capi (capi/option_checks.hpp) before this is called.
+// options are checked by capi (capi/option_checks.hpp) before this is called; what the planner
+// did goes to stats when given.
 GraspSet plan(const fem::StiffnessMap& map, const gripper::Gripper& gripper,
               const gripper::GripperCollision& collision, const PlanOptions& options, ProgressFn progress,
               void* user, PlanStats* stats = nullptr);

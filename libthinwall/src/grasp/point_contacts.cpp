@@ -10,7 +10,6 @@
 #include <Eigen/Geometry>
 
 #include "base/error.hpp"
-#include "base/json.hpp"
 #include "base/parallel.hpp"
 
 namespace tw::grasp {
@@ -27,13 +26,6 @@ void put3(double* out, const Eigen::Vector3d& v) {
   out[0] = v.x();
   out[1] = v.y();
   out[2] = v.z();
-}
-
-json::Json score_options_json(const score::ScoreOptions& o) {
-  return {{"force", o.force}, {"w_d", o.w_d}, {"w_n", o.w_n}, {"w_c", o.w_c}, {"w_h", o.w_h},
-          {"delta_max", o.delta_max}, {"radius", o.radius}, {"up", {o.up[0], o.up[1], o.up[2]}},
-          {"curvature_unit", o.curvature_unit},
-          {"neighbourhood", o.neighbourhood == score::kNeighbourhoodBall ? "ball" : "patch"}};
 }
 
 }  // namespace
@@ -103,7 +95,7 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
   return z.dot(r) > 0 ? Eigen::Vector3d(-z) : z;
 }
 
-GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& o) {
+GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& o, RankStats* stats) {
   if (!map.mesh) throw Error(Status::invalid_argument, "point-contact ranking: the stiffness map has no mesh");
   const Mesh& mesh = *map.mesh;
   const int32_t nv = mesh.vertex_count();
@@ -200,16 +192,8 @@ GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& o)
 
   GraspSet set;
   set.grasps.reserve(kept.size());
-  for (size_t k : kept) set.grasps.push_back(Grasp{*sorted[k], {}, {}});
-  const json::Json map_provenance =
-      map.provenance_json.empty() ? json::Json() : json::parse(map.provenance_json, "stiffness map provenance");
-  set.provenance_json = json::dump(
-      {{"planner", "point_contacts"}, {"contact_model", "point_tip"}, {"library_version", TW_LIBRARY_VERSION},
-       {"mesh_hash", mesh.hash}, {"map", map_provenance}, {"scores", score_options_json(so)},
-       {"max_width", o.max_width}, {"top", o.top}, {"nms_distance", o.nms_distance},
-       {"nms_angle_deg", o.nms_angle_deg}, {"mass", o.mass}, {"friction", o.friction},
-       {"feasible_only", bool(o.feasible_only)}, {"candidates", candidates}, {"feasible", feasible},
-       {"kept", set.grasps.size()}});
+  for (size_t k : kept) set.grasps.push_back(Grasp{*sorted[k], {}, {}, nullptr});
+  if (stats) *stats = {candidates, feasible};
   return set;
 }
 

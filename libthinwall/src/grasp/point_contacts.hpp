@@ -41,9 +41,15 @@ Eigen::Vector3d point_contact_approach(const Eigen::Vector3d& centre, const Eige
                                        const Eigen::Vector3d& up, const Eigen::Vector3d& centre_point,
                                        double min_offset);
 
+// Counts of the point-contact ranking (for the provenance).
+struct RankStats {
+  size_t candidates = 0;  // pairs scored
+  size_t feasible = 0;    // of them with a non-empty force window
+};
+
 // Ranks every unordered pair (x, y(x)) of the map with both contacts unclamped and |x - y| <=
 // max_width, best S_G first, suppressed and truncated per options (checked by capi first:
-// capi/option_checks.hpp).
-GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& options);
+// capi/option_checks.hpp); the counts go to stats when given.
+GraspSet rank_point_contacts(const fem::StiffnessMap& map, const RankOptions& options, RankStats* stats = nullptr);
 
 }  // namespace tw::grasp
