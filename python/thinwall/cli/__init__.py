@@ -1,5 +1,5 @@
-"""The ``thinwall`` command. Each module of this package adds one subcommand through
-``register(subparsers)``; errors become one line on stderr and a non-zero exit code."""
+"""The ``thinwall`` command. Each module of this package is one subcommand of its name, added by
+``_common.add_subcommand``; errors become one line on stderr and a non-zero exit code."""
 from __future__ import annotations
 
 import argparse
@@ -8,6 +8,7 @@ import pkgutil
 import sys
 
 from ..errors import ThinwallError
+from ._common import add_subcommand
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -19,7 +20,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"thinwall {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")):
-        importlib.import_module(f"{__name__}.{module}").register(subparsers)
+        add_subcommand(subparsers, module, importlib.import_module(f"{__name__}.{module}"))
     return parser
 
 

@@ -1,5 +1,5 @@
-"""What several subcommands share: mesh specs (a file or ``builtin:NAME``) and how they load,
-and JSON output of plain data."""
+"""What several subcommands share: how each one's parser is made, mesh specs (a file or
+``builtin:NAME``) and how they load, and JSON output of plain data."""
 from __future__ import annotations
 
 import math
@@ -7,6 +7,17 @@ import math
 from .._json import finite  # noqa: F401  (re-exported for the subcommands)
 
 BUILTIN_PREFIX = "builtin:"
+
+
+def add_subcommand(subparsers, name: str, module) -> None:
+    """Add ``thinwall NAME`` from its module: SUMMARY (the line in ``thinwall --help``),
+    DESCRIPTION, MAP_FILE (optional: the first argument is a .twmap stiffness map),
+    add_arguments(parser) and run(args)."""
+    parser = subparsers.add_parser(name, help=module.SUMMARY, description=module.DESCRIPTION)
+    if getattr(module, "MAP_FILE", False):
+        parser.add_argument("map", metavar="MAP.twmap", help="stiffness map file")
+    module.add_arguments(parser)
+    parser.set_defaults(run=module.run)
 BUILTINS = ("bottle", "cup", "cylinder")
 
 # Widest radius of each built-in shape at its defaults: a target edge becomes a resolution

@@ -19,15 +19,16 @@ def parse_bytes(text: str) -> int:
     return int(float(match.group(1)) * _BYTES[match.group(2).lower()])
 
 
-def register(subparsers) -> None:
-    """Add the ``batch`` subcommand."""
+SUMMARY = "stiffness maps and grasps of a whole object database, resumable"
+DESCRIPTION = ("Precompute a database: one .twmap per object, grasps per gripper (JSON and "
+               "export formats), optional figures, and OUT/index.sqlite. Objects whose input "
+               "hash and parameters match a finished row are skipped; a failing object is "
+               "recorded with its message and the batch goes on.")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall batch``."""
     from ..export import FORMATS
-    parser = subparsers.add_parser(
-        "batch", help="stiffness maps and grasps of a whole object database, resumable",
-        description="Precompute a database: one .twmap per object, grasps per gripper (JSON and "
-                    "export formats), optional figures, and OUT/index.sqlite. Objects whose input "
-                    "hash and parameters match a finished row are skipped; a failing object is "
-                    "recorded with its message and the batch goes on.")
     parser.add_argument("inputs", metavar="INPUT",
                         help="folder of meshes, or a manifest (.csv or .jsonl with columns path, "
                              "name, scale, material, thickness, fixture, up, target_edge, surface)")
@@ -57,7 +58,6 @@ def register(subparsers) -> None:
                         help="run the tasks on this Dask scheduler (OUT must be shared)")
     parser.add_argument("--retry-failed", action="store_true", help="run failed objects again")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

@@ -10,13 +10,14 @@ from ..units import parse_quantity
 from ._common import mesh_and_thickness
 
 
-def register(subparsers) -> None:
-    """Add the ``curve`` subcommand."""
-    parser = subparsers.add_parser(
-        "curve", help="nonlinear pinch curve (force against deflection) at a vertex or a grasp",
-        description="Follow the geometrically nonlinear pinch at a vertex of a .twmap map (its "
-                    "mesh, material, fixture and thickness) and print and plot the curve.")
-    parser.add_argument("map", metavar="MAP.twmap", help="stiffness map file")
+SUMMARY = "nonlinear pinch curve (force against deflection) at a vertex or a grasp"
+DESCRIPTION = ("Follow the geometrically nonlinear pinch at a vertex of a .twmap map (its "
+               "mesh, material, fixture and thickness) and print and plot the curve.")
+MAP_FILE = True  # the first argument is a .twmap stiffness map
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall curve``."""
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--vertex", type=int, help="the pinched vertex (its map partner closes on it)")
     where.add_argument("--grasp", type=int, metavar="K",
@@ -32,7 +33,6 @@ def register(subparsers) -> None:
                              "thickness field)")
     parser.add_argument("--png", metavar="FIG.png", help="write the figure")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.set_defaults(run=run)
 
 
 def model_of_map(smap, thickness=None, mesh_spec=None):

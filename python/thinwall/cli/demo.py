@@ -7,12 +7,13 @@ import time
 from pathlib import Path
 
 
-def register(subparsers) -> None:
-    """Add the ``demo`` subcommand."""
-    parser = subparsers.add_parser(
-        "demo", help="stiffness map, scores and best grasps of the built-in bottle, with a figure",
-        description="Run the whole chain on thinwall.shapes.bottle (PET, wall 0.35 mm, cap "
-                    "region 1.5 mm) and write the Fig. 1-style figure.")
+SUMMARY = "stiffness map, scores and best grasps of the built-in bottle, with a figure"
+DESCRIPTION = ("Run the whole chain on thinwall.shapes.bottle (PET, wall 0.35 mm, cap "
+               "region 1.5 mm) and write the Fig. 1-style figure.")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall demo``."""
     parser.add_argument("--resolution", type=int, default=64,
                         help="segments around the body (64: about 4k vertices)")
     parser.add_argument("--top", type=int, default=10, help="grasps printed (default 10)")
@@ -20,7 +21,6 @@ def register(subparsers) -> None:
                         help="grasp force F_G (default 20N, the paper's bottle experiment: at "
                              "10N this PET body deflects ~2.4 mm, under delta_max = 5 mm)")
     parser.add_argument("--png", default="out/demo_bottle.png", help="figure path")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

@@ -3,14 +3,15 @@ learning pipeline's format (thinwall.export, docs/databases.md)."""
 from __future__ import annotations
 
 
-def register(subparsers) -> None:
-    """Add the ``export`` subcommand."""
+SUMMARY = "grasps JSON to ACRONYM HDF5, graspnetAPI, Contact-GraspNet or MoveIt"
+DESCRIPTION = ("Convert a thinwall grasps JSON to another convention's gripper frame and "
+               "file layout: acronym (.h5), graspnet (GraspGroup .npy), contact_graspnet "
+               "(.npz), moveit (moveit_msgs/Grasp .yaml or .json).")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall export``."""
     from ..export import FORMATS
-    parser = subparsers.add_parser(
-        "export", help="grasps JSON to ACRONYM HDF5, graspnetAPI, Contact-GraspNet or MoveIt",
-        description="Convert a thinwall grasps JSON to another convention's gripper frame and "
-                    "file layout: acronym (.h5), graspnet (GraspGroup .npy), contact_graspnet "
-                    "(.npz), moveit (moveit_msgs/Grasp .yaml or .json).")
     parser.add_argument("grasps", metavar="GRASPS.json", help="grasps document")
     parser.add_argument("--format", required=True, choices=sorted(FORMATS))
     parser.add_argument("-o", "--output", metavar="FILE",
@@ -20,7 +21,6 @@ def register(subparsers) -> None:
     parser.add_argument("--acronym-success-from-feasible", action="store_true",
                         help="acronym: also write grasps/qualities/flex/object_in_gripper as 1 where "
                              "the force window is non-empty (for readers that need it; not a simulation)")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

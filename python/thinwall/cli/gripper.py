@@ -5,12 +5,13 @@ from __future__ import annotations
 from .._files import json_text
 
 
-def register(subparsers) -> None:
-    """Add the ``gripper`` subcommand."""
-    parser = subparsers.add_parser(
-        "gripper", help="load a URDF gripper and print its parallel-jaw model",
-        description="Load a URDF (urdfdom; meshes via assimp), derive the parallel jaw (closing "
-                    "joint, pads, contact faces, axes, width range) and print it.")
+SUMMARY = "load a URDF gripper and print its parallel-jaw model"
+DESCRIPTION = ("Load a URDF (urdfdom; meshes via assimp), derive the parallel jaw (closing "
+               "joint, pads, contact faces, axes, width range) and print it.")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall gripper``."""
     parser.add_argument("urdf", metavar="URDF", help="gripper URDF file")
     parser.add_argument("--config", metavar="OVERRIDE.json",
                         help="override file (default: <stem>.gripper.json beside the URDF)")
@@ -19,7 +20,6 @@ def register(subparsers) -> None:
     parser.add_argument("--keep-self-collision", action="store_true",
                         help="do not ignore *_sc self-collision links")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

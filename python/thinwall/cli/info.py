@@ -7,12 +7,13 @@ from ..units import parse_quantity
 from ._common import BUILTIN_PREFIX, BUILTINS, load_mesh
 
 
-def register(subparsers) -> None:
-    """Add the ``info`` subcommand."""
-    parser = subparsers.add_parser(
-        "info", help="load and clean a mesh, print what cleaning did and the triangle quality",
-        description="Load a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF) or a built-in shape "
-                    f"({', '.join(BUILTIN_PREFIX + b for b in BUILTINS)}), clean it and report.")
+SUMMARY = "load and clean a mesh, print what cleaning did and the triangle quality"
+DESCRIPTION = ("Load a mesh file (STL, OBJ, PLY, OFF, DAE, GLB/GLTF) or a built-in shape "
+               f"({', '.join(BUILTIN_PREFIX + b for b in BUILTINS)}), clean it and report.")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall info``."""
     parser.add_argument("mesh", metavar="MESH", nargs="?", help="mesh file or builtin:NAME")
     parser.add_argument("--system", action="store_true",
                         help="print the BLAS library, its kernel, threads and a one-second dgemm GFLOP/s")
@@ -24,7 +25,7 @@ def register(subparsers) -> None:
     parser.add_argument("--all-components", action="store_true",
                         help="keep every connected component (default: the largest only)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.set_defaults(run=run, usage_error=parser.error)
+    parser.set_defaults(usage_error=parser.error)
 
 
 def summary(spec: str, mesh) -> dict:

@@ -6,15 +6,15 @@ import os
 import sys
 
 
-def register(subparsers) -> None:
-    """Add the ``plugins`` subcommand."""
-    parser = subparsers.add_parser(
-        "plugins", help="list the contact-patch plugins found and the files refused",
-        description="Search the build's thinwall-plugins/ folder, TW_BUILD_PLUGIN_DIR and "
-                    "THINWALL_PLUGIN_PATH (plus any paths given) for contact plugins.")
+SUMMARY = "list the contact-patch plugins found and the files refused"
+DESCRIPTION = ("Search the build's thinwall-plugins/ folder, TW_BUILD_PLUGIN_DIR and "
+               "THINWALL_PLUGIN_PATH (plus any paths given) for contact plugins.")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall plugins``."""
     parser.add_argument("paths", nargs="*", metavar="PATH",
                         help="extra plugin files or folders to examine first")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

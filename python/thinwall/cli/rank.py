@@ -49,13 +49,14 @@ def rank_gripper(args, smap, keywords):
 PLANNERS = {"point": rank_point, "gripper": rank_gripper}
 
 
-def register(subparsers) -> None:
-    """Add the ``rank`` subcommand."""
-    parser = subparsers.add_parser(
-        "rank", help="rank grasps on a stiffness map by the paper's score",
-        description="Rank grasps of a .twmap stiffness map: every candidate scored by S_G, "
-                    "near-duplicates suppressed, the best printed as a table.")
-    parser.add_argument("map", metavar="MAP.twmap", help="stiffness map file")
+SUMMARY = "rank grasps on a stiffness map by the paper's score"
+DESCRIPTION = ("Rank grasps of a .twmap stiffness map: every candidate scored by S_G, "
+               "near-duplicates suppressed, the best printed as a table.")
+MAP_FILE = True  # the first argument is a .twmap stiffness map
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall rank``."""
     parser.add_argument("--contacts", choices=sorted(PLANNERS), default="point",
                         help="contact model: 'point' = two ideal fingertips (default)")
     parser.add_argument("--top", type=int, default=20, help="grasps kept (default 20; 0 = all)")
@@ -97,7 +98,6 @@ def register(subparsers) -> None:
     add_score_arguments(parser)
     parser.add_argument("--json", metavar="OUT.json", help="write the grasps and provenance")
     parser.add_argument("--png", metavar="FIG.png", help="write the figure with the grasps")
-    parser.set_defaults(run=run)
 
 
 def run(args) -> int:

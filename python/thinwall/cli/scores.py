@@ -44,19 +44,19 @@ def score_keywords(args) -> dict:
     return keywords
 
 
-def register(subparsers) -> None:
-    """Add the ``scores`` subcommand."""
-    parser = subparsers.add_parser(
-        "scores", help="per-vertex grasp score maps S_d S_n S_c S_h S_G of a stiffness map",
-        description="Compute the paper's score maps of a .twmap stiffness map and summarise "
-                    "them; optionally draw the Fig. 1-style picture and write a coloured PLY.")
-    parser.add_argument("map", metavar="MAP.twmap", help="stiffness map file")
+SUMMARY = "per-vertex grasp score maps S_d S_n S_c S_h S_G of a stiffness map"
+DESCRIPTION = ("Compute the paper's score maps of a .twmap stiffness map and summarise "
+               "them; optionally draw the Fig. 1-style picture and write a coloured PLY.")
+MAP_FILE = True  # the first argument is a .twmap stiffness map
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall scores``."""
     add_score_arguments(parser)
     parser.add_argument("--png", metavar="FIG.png", help="write the three-panel figure")
     parser.add_argument("--ply", metavar="SCORES.ply",
                         help="write the mesh coloured by S_G with every map as a vertex property")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead")
-    parser.set_defaults(run=run)
 
 
 def statistics(values) -> dict:

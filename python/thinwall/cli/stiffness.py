@@ -9,14 +9,15 @@ from .._files import write_json
 from ._common import BUILTIN_PREFIX, BUILTINS, mesh_and_thickness
 
 
-def register(subparsers) -> None:
-    """Add the ``stiffness`` subcommand."""
-    parser = subparsers.add_parser(
-        "stiffness", help="shell model of a mesh and its stiffness map (.twmap, PLY, JSON)",
-        description="Assemble the thin-shell model of MESH (a file, or "
-                    f"{', '.join(BUILTIN_PREFIX + b for b in BUILTINS)} with its own thickness "
-                    "field), factor it once and compute s(x) = F / |u(x)| for every vertex under "
-                    "its paired pinch load. Numbers take SI unit suffixes (0.35mm, 2.7GPa, 10N).")
+SUMMARY = "shell model of a mesh and its stiffness map (.twmap, PLY, JSON)"
+DESCRIPTION = ("Assemble the thin-shell model of MESH (a file, or "
+               f"{', '.join(BUILTIN_PREFIX + b for b in BUILTINS)} with its own thickness "
+               "field), factor it once and compute s(x) = F / |u(x)| for every vertex under "
+               "its paired pinch load. Numbers take SI unit suffixes (0.35mm, 2.7GPa, 10N).")
+
+
+def add_arguments(parser) -> None:
+    """The arguments of ``thinwall stiffness``."""
     parser.add_argument("mesh", metavar="MESH", help="mesh file or builtin:NAME")
     parser.add_argument("-o", "--output", required=True, metavar="OUT.twmap", help="map file to write")
     parser.add_argument("--thickness", metavar="LENGTH",
@@ -43,7 +44,6 @@ def register(subparsers) -> None:
     parser.add_argument("--ply", metavar="COLOURED.ply", help="also write the mesh coloured by stiffness")
     parser.add_argument("--json", metavar="SUMMARY.json", help="also write a JSON summary")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.set_defaults(run=run)
 
 
 def _max_pinch_width(text: str) -> float:
