@@ -64,6 +64,25 @@ void expect_equal(const tw::grasp::HandPlanOptions& from_c, const tw::grasp::Han
   expect_equal(from_c.scores, room.scores);
 }
 
+void expect_equal(const tw::gripper::GripperOptions& from_c, const tw::gripper::GripperOptions& room) {
+  EXPECT_FIELD(config_path); EXPECT_FIELD(load.package_path); EXPECT_FIELD(load.ignore_suffixes);
+  EXPECT_FIELD(load.ignore_links); EXPECT_FIELD(load.keep_links);
+}
+
+void expect_equal(const tw::fem::PinchCurveOptions& from_c, const tw::fem::PinchCurveOptions& room) {
+  EXPECT_FIELD(partner); EXPECT_FIELD(force_max); EXPECT_FIELD(steps); EXPECT_FIELD(follower);
+  EXPECT_FIELD(max_deflection); EXPECT_FIELD(threads);
+}
+
+// The room leaves deformation_score empty (its caller supplies one); the translated one must be
+// the score room's S_d at the default score options.
+void expect_equal(const tw::grasp::NonlinearWindowOptions& from_c, const tw::grasp::NonlinearWindowOptions& room) {
+  EXPECT_FIELD(top); EXPECT_FIELD(rescore); EXPECT_FIELD(steps); EXPECT_FIELD(threads); EXPECT_FIELD(delta_max);
+  ASSERT_TRUE(from_c.deformation_score);
+  for (double d : {0.0, 1e-3, 4e-3, 1e-2})
+    EXPECT_EQ(from_c.deformation_score(d), tw::score::deformation_score(d, tw::score::ScoreOptions{})) << "S_d at " << d;
+}
+
 // The C default of type C (filled by fill) translated, against the room's default-constructed Room.
 template <class Room, class C>
 void expect_default_matches(void (*fill)(C*)) {
@@ -85,6 +104,16 @@ TEST(OptionDefaults, RankOptionsMatchTheRoom) { expect_default_matches<tw::grasp
 TEST(OptionDefaults, PlanOptionsMatchTheRoom) { expect_default_matches<tw::grasp::PlanOptions>(tw_plan_options_default); }
 TEST(OptionDefaults, HandPlanOptionsMatchTheRoom) {
   expect_default_matches<tw::grasp::HandPlanOptions>(tw_hand_plan_options_default);
+}
+
+TEST(OptionDefaults, GripperOptionsMatchTheRoom) {
+  expect_default_matches<tw::gripper::GripperOptions>(tw_gripper_options_default);
+}
+TEST(OptionDefaults, PinchCurveOptionsMatchTheRoom) {
+  expect_default_matches<tw::fem::PinchCurveOptions>(tw_pinch_curve_options_default);
+}
+TEST(OptionDefaults, NonlinearWindowOptionsMatchTheRoom) {
+  expect_default_matches<tw::grasp::NonlinearWindowOptions>(tw_nonlinear_window_options_default);
 }
 
 // The wall options split into the mesh room's wall analysis and mid-surface settings.

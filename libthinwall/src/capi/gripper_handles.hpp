@@ -2,12 +2,12 @@
 // gripper, plugin and planner C API files see FCL).
 #pragma once
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "gripper/collision.hpp"
 #include "gripper/parallel_jaw.hpp"
 #include "capi/guard.hpp"
+#include "capi/translate.hpp"
 #include "plugin/registry.hpp"
 
 struct tw_gripper_s {
@@ -22,27 +22,10 @@ struct tw_plugin_s {
 
 namespace tw::capi {
 
-// The URDF loading options of tw_gripper_options (package folders, self-collision links).
-inline gripper::LoadOptions load_options(const tw_gripper_options& o) {
-  gripper::LoadOptions load;
-  if (o.package_path) {
-    std::stringstream list(o.package_path);
-    std::string item;
-    while (std::getline(list, item, ':'))
-      if (!item.empty()) load.package_path.push_back(item);
-  }
-  if (!o.ignore_self_collision) load.ignore_suffixes.clear();
-  return load;
-}
-
 // The caller's tw_gripper_options (NULL: the defaults) as the gripper room's options; function
 // names the C call in errors. tw_gripper_load and tw_hand_load share it.
 inline gripper::GripperOptions gripper_options(const tw_gripper_options* options, const char* function) {
-  const tw_gripper_options o = read_options(options, tw_gripper_options_default, function);
-  gripper::GripperOptions out;
-  if (o.config_path) out.config_path = o.config_path;
-  out.load = load_options(o);
-  return out;
+  return translate(read_options(options, tw_gripper_options_default, function));
 }
 
 // A row-major 4x4 rigid transform from a caller's array; function names the C call in errors.

@@ -1,5 +1,4 @@
 // tw_pinch_curve_*, tw_model_pinch_curve: argument checks and handle plumbing over fem/pinch_curve.
-#include <cstring>
 #include <string>
 
 #include "capi/guard.hpp"
@@ -7,7 +6,6 @@
 #include "capi/handles.hpp"
 #include "capi/option_checks.hpp"
 #include "grasp/nonlinear_window.hpp"
-#include "score/scores.hpp"
 
 namespace {
 
@@ -30,9 +28,7 @@ tw_status view(tw_pinch_curve curve, const T** out, const char* function, Get ge
 extern "C" {
 
 TW_API void tw_pinch_curve_options_default(tw_pinch_curve_options* o) {
-  if (!o) return;
-  std::memset(static_cast<void*>(o), 0, sizeof *o);
-  o->struct_size = sizeof *o;
+  if (!tw::capi::clear_options(o)) return;
   o->partner = -2;
   o->force_max = 10.0;
   o->steps = 20;
@@ -46,17 +42,11 @@ TW_API tw_status tw_model_pinch_curve(tw_model model, int32_t vertex, const tw_p
     const tw::fem::Model& m = tw::capi::model_of(model, fn);
     const tw_pinch_curve_options o = tw::capi::read_options(options, tw_pinch_curve_options_default, fn);
     tw::capi::require_finite(o.force_max, fn, "options.force_max", true);
-    tw::fem::PinchCurveOptions po;
-    po.partner = o.partner;
-    po.force_max = o.force_max;
-    po.steps = o.steps;
-    po.follower = o.follower != 0;
-    po.threads = o.threads;
     tw::capi::require_finite(o.max_deflection, fn, "options.max_deflection", false);
     if (o.max_deflection < 0)
       throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": options.max_deflection = " +
                                                    std::to_string(o.max_deflection) + " m must be >= 0 (0: no limit)");
-    po.max_deflection = o.max_deflection;
+    const tw::fem::PinchCurveOptions po = tw::capi::translate(o);
     tw::report_progress(progress, user, 0.0, "pinch curve: starting");
     tw::fem::PinchCurve curve = tw::fem::pinch_curve(
         m, vertex, po, [&](double f) { tw::report_progress(progress, user, f, "pinch curve: path following"); });
@@ -116,9 +106,7 @@ TW_API tw_status tw_pinch_curve_notes(tw_pinch_curve curve, const char** out) {
 }
 
 TW_API void tw_nonlinear_window_options_default(tw_nonlinear_window_options* o) {
-  if (!o) return;
-  std::memset(static_cast<void*>(o), 0, sizeof *o);
-  o->struct_size = sizeof *o;
+  if (!tw::capi::clear_options(o)) return;
   o->top = 10;
   o->order = 1;
   o->steps = 20;
@@ -139,14 +127,7 @@ TW_API tw_status tw_grasp_set_nonlinear_window(tw_grasp_set set, tw_model model,
                                                    " must be 1 (force window) or 2 (also S_d)");
     if (o.steps < 1) throw tw::Error(tw::Status::invalid_argument, std::string(fn) + ": options.steps must be >= 1");
     tw::capi::check_score_options(o.scores, fn);
-    tw::grasp::NonlinearWindowOptions w;
-    w.top = o.top;
-    w.rescore = o.order == 2;
-    w.steps = o.steps;
-    w.threads = o.threads;
-    w.delta_max = o.scores.delta_max;
-    const tw::score::ScoreOptions scores = tw::capi::translate(o.scores);
-    w.deformation_score = [scores](double d) { return tw::score::deformation_score(d, scores); };
+    const tw::grasp::NonlinearWindowOptions w = tw::capi::translate(o);
     tw::report_progress(progress, user, 0.0, "nonlinear window: starting");
     tw::grasp::GraspSetPtr result = tw::grasp::nonlinear_force_window(
         *set->set, *model->model, w, [&](double f) { tw::report_progress(progress, user, f, "nonlinear window: pinch curves"); });

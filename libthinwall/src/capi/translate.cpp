@@ -3,6 +3,7 @@
 #include "capi/translate.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <string>
 
 namespace tw::capi {
@@ -62,6 +63,29 @@ grasp::PlanOptions translate(const tw_plan_options& o) {
   return {translate(o.rank), o.approaches, o.pregrasp_margin, o.approach_distance, o.approach_step,
           o.contact_clearance, o.seed, o.contact ? o.contact : "", o.contact_config ? o.contact_config : "",
           o.max_pairs, o.threads, o.ground};
+}
+
+gripper::GripperOptions translate(const tw_gripper_options& o) {
+  gripper::GripperOptions out;
+  if (o.config_path) out.config_path = o.config_path;
+  if (o.package_path) {  // colon-separated folders
+    std::stringstream list(o.package_path);
+    std::string item;
+    while (std::getline(list, item, ':'))
+      if (!item.empty()) out.load.package_path.push_back(item);
+  }
+  if (!o.ignore_self_collision) out.load.ignore_suffixes.clear();
+  return out;
+}
+
+fem::PinchCurveOptions translate(const tw_pinch_curve_options& o) {
+  return {o.partner, o.force_max, o.steps, o.follower != 0, o.max_deflection, o.threads};
+}
+
+grasp::NonlinearWindowOptions translate(const tw_nonlinear_window_options& o) {
+  const score::ScoreOptions scores = translate(o.scores);
+  return {o.top, o.order == 2, o.steps, o.threads, scores.delta_max,
+          [scores](double deformation) { return score::deformation_score(deformation, scores); }};
 }
 
 tw_mesh_report to_c(const MeshReport& r) {
