@@ -8,16 +8,24 @@
 
 namespace tw::capi {
 
-// The rooms' enumerations carry the C ABI's values.
-static_assert(kPinchNormal == TW_PINCH_NORMAL && kPinchHorizontal == TW_PINCH_HORIZONTAL && kPinchAuto == TW_PINCH_AUTO);
-static_assert(kAntipodeNone == TW_ANTIPODE_NONE && kAntipodeNormal == TW_ANTIPODE_NORMAL &&
-              kAntipodeHorizontal == TW_ANTIPODE_HORIZONTAL);
-static_assert(fem::kFixtureBase == TW_FIXTURE_BASE && fem::kFixtureFree == TW_FIXTURE_FREE);
-static_assert(fem::kMapPaired == TW_MAP_PAIRED && fem::kMapSingle == TW_MAP_SINGLE && fem::kMapClamped == TW_MAP_CLAMPED &&
-              fem::kMapInner == TW_MAP_INNER && fem::kMapSolid == TW_MAP_SOLID);
-static_assert(fem::kMapAuto == TW_MAP_AUTO && fem::kMapSelectedInversion == TW_MAP_SELECTED_INVERSION &&
-              fem::kMapBlockedSolves == TW_MAP_BLOCKED_SOLVES);
-static_assert(score::kNeighbourhoodPatch == TW_NEIGHBOURHOOD_PATCH && score::kNeighbourhoodBall == TW_NEIGHBOURHOOD_BALL);
+// The rooms' enumerations carry the C ABI's values (compared as integers: the two sides are
+// distinct enumeration types, and comparing them directly is -Wenum-compare).
+template <class Room, class C>
+constexpr bool same_value(Room room, C c) {
+  return static_cast<long long>(room) == static_cast<long long>(c);
+}
+static_assert(same_value(kPinchNormal, TW_PINCH_NORMAL) && same_value(kPinchHorizontal, TW_PINCH_HORIZONTAL) &&
+              same_value(kPinchAuto, TW_PINCH_AUTO));
+static_assert(same_value(kAntipodeNone, TW_ANTIPODE_NONE) && same_value(kAntipodeNormal, TW_ANTIPODE_NORMAL) &&
+              same_value(kAntipodeHorizontal, TW_ANTIPODE_HORIZONTAL));
+static_assert(same_value(fem::kFixtureBase, TW_FIXTURE_BASE) && same_value(fem::kFixtureFree, TW_FIXTURE_FREE));
+static_assert(same_value(fem::kMapPaired, TW_MAP_PAIRED) && same_value(fem::kMapSingle, TW_MAP_SINGLE) &&
+              same_value(fem::kMapClamped, TW_MAP_CLAMPED) && same_value(fem::kMapInner, TW_MAP_INNER) &&
+              same_value(fem::kMapSolid, TW_MAP_SOLID));
+static_assert(same_value(fem::kMapAuto, TW_MAP_AUTO) && same_value(fem::kMapSelectedInversion, TW_MAP_SELECTED_INVERSION) &&
+              same_value(fem::kMapBlockedSolves, TW_MAP_BLOCKED_SOLVES));
+static_assert(same_value(score::kNeighbourhoodPatch, TW_NEIGHBOURHOOD_PATCH) &&
+              same_value(score::kNeighbourhoodBall, TW_NEIGHBOURHOOD_BALL));
 
 namespace {
 
