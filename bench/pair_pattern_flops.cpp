@@ -3,13 +3,18 @@
 // the pattern a normal-aligned translation basis would need (each vertex's first translation
 // standing for its normal one: x's three translations with y's normal one and y's three with x's
 // normal one; or one way only, which would drop the partner's displacement u_y from the map),
-// and with no pairs. Flops depend on the pattern only, and rotating a vertex's
+// with no pairs, and with only the pairs whose ends differ in height (along the antipode options'
+// up axis) by less than 2, 10, 30 and 60 mm: where the cost of the long pairs of the normal rule
+// (shoulder to the opposite body wall) comes from. Flops depend on the pattern only, and rotating a vertex's
 // translations leaves the stiffness's block pattern as it is, so this measures that lever before
 // building it. `build/bin/pair_pattern_flops MESH [max_pinch_width]` (a mesh file in metres,
 // e.g. written by thinwall.Mesh.save from thinwall.shapes.bottle_with_vertices).
 #include <cstdio>
 #include <cstdlib>
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
 
 #include "fem/model.hpp"
 #include "mesh/build.hpp"
@@ -18,8 +23,13 @@ namespace {
 
 using Pattern = std::vector<std::pair<int32_t, int32_t>>;
 
-// Entries (i, j) of every paired vertex x with partner y: rows of x by the given columns of y.
-Pattern pair_pattern(const tw::fem::Model& m, bool normal_basis, bool both_ways) {
+// Entries (i, j) of every paired vertex x with partner y whose height differs from x's by less
+// than max_rise (metres along up): rows of x by the given columns of y.
+Pattern pair_pattern(const tw::fem::Model& m, bool normal_basis, bool both_ways, const double* up,
+                     double max_rise = std::numeric_limits<double>::infinity()) {
+  auto height = [&](int32_t v) {
+    return m.mesh->vertices(v, 0) * up[0] + m.mesh->vertices(v, 1) * up[1] + m.mesh->vertices(v, 2) * up[2];
+  };
   Pattern out;
   auto add = [&](int32_t a, int32_t b, int columns) {
     for (int r = 0; r < 3; ++r)
@@ -31,6 +41,7 @@ Pattern pair_pattern(const tw::fem::Model& m, bool normal_basis, bool both_ways)
   for (int32_t x = 0; x < static_cast<int32_t>(m.partner.size()); ++x) {
     const int32_t y = m.partner[x];
     if (y < 0 || y == x || m.dof_start[x] < 0 || m.dof_start[y] < 0) continue;
+    if (std::abs(height(x) - height(y)) >= max_rise) continue;
     add(x, y, normal_basis ? 1 : 3);
     if (normal_basis && both_ways) add(y, x, 1);
   }
@@ -60,13 +71,18 @@ int main(int argc, char** argv) {
   std::printf("%d vertices, %d equations, max_pinch_width %g m\n| pattern | entries | nnz(L) | factor flops | "
               "inversion flops |\n|---|---:|---:|---:|---:|\n",
               mesh->vertex_count(), k.n, o.antipodes.max_pinch_width);
-  const char* names[] = {"3x3 pair blocks (now)", "normal basis (x all with y normal, y all with x normal)",
-                         "normal basis, one way (x all with y normal: no u_y)", "no pairs"};
-  for (int variant = 0; variant < 4; ++variant) {
-    const Pattern extra = variant == 3 ? Pattern{} : pair_pattern(*model, variant > 0, variant == 1);
+  const double* up = o.antipodes.up;
+  auto print_row = [&](const std::string& name, const Pattern& extra) {
     const tw::fem::SparseCholesky factor(k, extra, 0);
-    std::printf("| %s | %zu | %.1fM | %.3g | %.3g |\n", names[variant], extra.size(),
-                factor.factor_nonzeros() / 1e6, factor.factor_flops(), factor.inversion_flops());
-  }
+    std::printf("| %s | %zu | %.1fM | %.3g | %.3g |\n", name.c_str(), extra.size(), factor.factor_nonzeros() / 1e6,
+                factor.factor_flops(), factor.inversion_flops());
+  };
+  print_row("3x3 pair blocks (now)", pair_pattern(*model, false, false, up));
+  print_row("normal basis (x all with y normal, y all with x normal)", pair_pattern(*model, true, true, up));
+  print_row("normal basis, one way (x all with y normal: no u_y)", pair_pattern(*model, true, false, up));
+  print_row("no pairs", Pattern{});
+  for (double rise_mm : {2.0, 10.0, 30.0, 60.0})
+    print_row("pairs rising less than " + std::to_string(static_cast<int>(rise_mm)) + " mm",
+              pair_pattern(*model, false, false, up, rise_mm * 1e-3));
   return 0;
 }
