@@ -133,4 +133,20 @@ TEST(OptionDefaults, WallOptionsMatchTheRoom) {
   EXPECT_EQ(mid.remesh_iterations, room_mid.remesh_iterations);
 }
 
+// The model options' surface part: the surface choice, the wall settings and the thickness source.
+TEST(OptionDefaults, SurfaceSettingsMatchTheRoom) {
+  tw_model_options c;
+  tw_model_options_default(&c);
+  const tw::fem::SurfaceSettings from_c = tw::capi::translate_surface(c, "test");
+  const tw::fem::SurfaceSettings room;
+  EXPECT_EQ(from_c.surface, room.surface);
+  EXPECT_EQ(from_c.measured_thickness, room.measured_thickness);
+  EXPECT_EQ(from_c.walls.max_wall, room.walls.max_wall);
+  EXPECT_EQ(from_c.walls.max_angle_deg, room.walls.max_angle_deg);
+  EXPECT_EQ(from_c.walls.escape_rays, room.walls.escape_rays);
+  EXPECT_EQ(from_c.walls.min_wall_share, room.walls.min_wall_share);
+  EXPECT_EQ(from_c.midsurface.target_edge, room.midsurface.target_edge);
+  EXPECT_EQ(from_c.midsurface.remesh_iterations, room.midsurface.remesh_iterations);
+}
+
 }  // namespace

@@ -6,7 +6,6 @@
 #include "capi/guard.hpp"
 #include "capi/handles.hpp"
 #include "capi/translate.hpp"
-#include "capi/wall_options.hpp"
 #include "fem/model.hpp"
 #include "fem/reference_unit.hpp"
 #include "fem/surface_model.hpp"
@@ -92,10 +91,7 @@ TW_API tw_status tw_model_create(tw_mesh mesh, const tw_model_options* options, 
     if (o.antipodes.struct_size != sizeof(tw_antipode_options))
       throw Error(tw::Status::invalid_argument, "tw_model_create: options.antipodes.struct_size is not valid "
                                            "(fill the options with tw_model_options_default)");
-    tw::fem::SurfaceSettings surface;
-    surface.surface = o.surface;
-    surface.measured_thickness = o.measured_thickness != 0;
-    tw::capi::translate_walls(o.walls, "tw_model_create", "options.walls", surface.walls, surface.midsurface);
+    const tw::fem::SurfaceSettings surface = tw::capi::translate_surface(o, "tw_model_create");
     const tw::fem::ModelOptions model_options = tw::capi::translate(o);
     tw::fem::SurfaceModel built = tw::fem::build_surface_model(mesh->mesh, model_options, surface, progress, user);
     built.model->provenance_json = tw::io::model_provenance(built, model_options, surface);

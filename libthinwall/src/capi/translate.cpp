@@ -2,6 +2,8 @@
 // the order of the room's struct, which follows the C struct's.
 #include "capi/translate.hpp"
 
+#include "capi/wall_options.hpp"
+
 #include <algorithm>
 #include <sstream>
 #include <string>
@@ -19,6 +21,8 @@ static_assert(same_value(kPinchNormal, TW_PINCH_NORMAL) && same_value(kPinchHori
 static_assert(same_value(kAntipodeNone, TW_ANTIPODE_NONE) && same_value(kAntipodeNormal, TW_ANTIPODE_NORMAL) &&
               same_value(kAntipodeHorizontal, TW_ANTIPODE_HORIZONTAL));
 static_assert(same_value(fem::kFixtureBase, TW_FIXTURE_BASE) && same_value(fem::kFixtureFree, TW_FIXTURE_FREE));
+static_assert(same_value(fem::kSurfaceAuto, TW_SURFACE_AUTO) && same_value(fem::kSurfaceAsIs, TW_SURFACE_AS_IS) &&
+              same_value(fem::kSurfaceMidsurface, TW_SURFACE_MIDSURFACE));
 static_assert(same_value(fem::kMapPaired, TW_MAP_PAIRED) && same_value(fem::kMapSingle, TW_MAP_SINGLE) &&
               same_value(fem::kMapClamped, TW_MAP_CLAMPED) && same_value(fem::kMapInner, TW_MAP_INNER) &&
               same_value(fem::kMapSolid, TW_MAP_SOLID));
@@ -54,6 +58,17 @@ AntipodeOptions translate(const tw_antipode_options& o) {
 fem::ModelOptions translate(const tw_model_options& o) {
   return {o.material ? o.material : "pet", o.youngs_modulus, o.poisson_ratio, o.thickness, o.thickness_field,
           o.fixture, {o.up[0], o.up[1], o.up[2]}, o.base_tolerance, translate(o.antipodes), o.threads};
+}
+
+fem::SurfaceSettings translate_surface(const tw_model_options& o, const char* function) {
+  if (o.surface != TW_SURFACE_AUTO && o.surface != TW_SURFACE_AS_IS && o.surface != TW_SURFACE_MIDSURFACE)
+    throw Error(Status::invalid_argument, std::string(function) + ": options.surface = " + std::to_string(o.surface) +
+                                             " is not TW_SURFACE_AUTO (0), TW_SURFACE_AS_IS (1) or TW_SURFACE_MIDSURFACE (2)");
+  fem::SurfaceSettings out;
+  out.surface = o.surface;
+  out.measured_thickness = o.measured_thickness != 0;
+  translate_walls(o.walls, function, "options.walls", out.walls, out.midsurface);
+  return out;
 }
 
 fem::StiffnessOptions translate(const tw_stiffness_options& o) { return {o.force, o.method, o.block_size, o.threads}; }

@@ -4,6 +4,7 @@
 #include "fem/model.hpp"
 #include "fem/pinch_curve.hpp"
 #include "fem/stiffness_map.hpp"
+#include "fem/surface_model.hpp"
 #include "grasp/grasp_set.hpp"
 #include "grasp/hand_planner.hpp"
 #include "grasp/nonlinear_window.hpp"
@@ -21,6 +22,9 @@ namespace tw::capi {
 MeshOptions translate(const tw_mesh_options& o);
 AntipodeOptions translate(const tw_antipode_options& o);
 fem::ModelOptions translate(const tw_model_options& o);
+// The surface choice, wall analysis and thickness source of a model's options, checked (messages
+// name function).
+fem::SurfaceSettings translate_surface(const tw_model_options& o, const char* function);
 fem::StiffnessOptions translate(const tw_stiffness_options& o);
 score::ScoreOptions translate(const tw_score_options& o);
 grasp::RankOptions translate(const tw_rank_options& o);

@@ -88,9 +88,6 @@ MidSurface midsurface_of(const Mesh& mesh, const WallAnalysis& walls, const Surf
 
 SurfaceModel build_surface_model(MeshPtr mesh, const ModelOptions& options, const SurfaceSettings& s,
                                  ProgressFn progress, void* user) {
-  if (s.surface != kSurfaceAuto && s.surface != kSurfaceAsIs && s.surface != kSurfaceMidsurface)
-    throw Error(Status::invalid_argument, "model: surface = " + std::to_string(s.surface) +
-                                             " is not auto (0), as_is (1) or midsurface (2)");
   if (!mesh || mesh->vertex_count() < 3 || mesh->face_count() < 1)
     throw Error(Status::mesh, "model: the mesh has no triangles");
   WallAnalysis walls = analyse_walls(*mesh, s.walls);
