@@ -437,4 +437,24 @@ void coupling(const Model& model, const std::vector<int32_t>& ids, const std::ve
   }
 }
 
+void point_compliance(const Model& model, const std::vector<std::array<int32_t, 3>>& ids,
+                      const std::vector<std::array<double, 3>>& weights, double* block) {
+  const int32_t k = static_cast<int32_t>(ids.size()), n = model.equations(), columns = 3 * k;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, columns), x(n, columns);
+  for (int32_t p = 0; p < k; ++p)
+    for (int a = 0; a < 3; ++a) {
+      const int32_t start = model.dof_start[ids[p][a]];
+      if (start >= 0 && weights[p][a] != 0)
+        for (int axis = 0; axis < 3; ++axis) rhs(start + axis, 3 * p + axis) += weights[p][a];
+    }
+  model.factor->solve(rhs.data(), columns, x.data());
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(block, columns, columns);
+  g.setZero();
+  for (int32_t q = 0; q < k; ++q)
+    for (int b = 0; b < 3; ++b) {
+      const int32_t start = model.dof_start[ids[q][b]];
+      if (start >= 0 && weights[q][b] != 0) g.middleRows(3 * q, 3) += weights[q][b] * x.middleRows(start, 3);
+    }
+}
+
 }  // namespace tw::fem

@@ -1,5 +1,7 @@
-// The contacts' vertices go through fem::coupling once (one batch of solves on the factor); the
-// interpolation weights then combine the vertex blocks.
+// The base fixture: one solve per contact and axis with the force spread over the contact's
+// vertices (fem::point_compliance). The free fixture: the contacts' vertices go through
+// fem::coupling once (its rigid-mode projection is per vertex pair); the interpolation weights
+// then combine the vertex blocks.
 #include "grasp/multi_contact.hpp"
 
 #include <algorithm>
@@ -8,6 +10,17 @@
 namespace tw::grasp {
 
 Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points) {
+  if (!model.rigid) {  // one solve per contact and axis (issue 12, speed), not per vertex
+    std::vector<std::array<int32_t, 3>> ids;
+    std::vector<std::array<double, 3>> weights;
+    for (const auto& p : points) {
+      ids.push_back(p.vertices);
+      weights.push_back({p.weights[0], p.weights[1], p.weights[2]});
+    }
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g(3 * points.size(), 3 * points.size());
+    fem::point_compliance(model, ids, weights, g.data());
+    return g;
+  }
   std::vector<int32_t> ids;
   std::map<int32_t, int> slot;
   for (const auto& p : points)
