@@ -356,12 +356,8 @@ def least_forces(points, normals, centre, mass=0.2, friction=0.5, cone_edges=8,
 
 def deformation_under(model, grasp: HandGrasp, forces) -> np.ndarray:
     """Each contact's displacement (k x 3, m) under forces (k x 3, N): u = G f through the
-    model's coupling, at the grasp's contact points. Not for a mid-surface model (ValueError):
-    the contacts name vertices of the user's mesh, the coupling takes the model's."""
-    if model.info.get("surface") == "midsurface":
-        raise ValueError("deformation_under: the model lives on a mid-surface and the grasp's contacts "
-                         "on the user's mesh; the planner's own deflections (forces='equal') are "
-                         "the coupled ones")
+    model's coupling, at the grasp's contact points (on a mid-surface model through the model
+    vertices beneath them, as the planner's own deflections)."""
     vertices = [c["vertices"] for c in grasp.contacts]
     weights = [c["weights"] for c in grasp.contacts]
     return contact_deformation(model, vertices, weights, forces)
@@ -369,7 +365,8 @@ def deformation_under(model, grasp: HandGrasp, forces) -> np.ndarray:
 
 def contact_deformation(model, vertices, weights, forces) -> np.ndarray:
     """Displacements u = G f (k x 3, m) of k surface points (their face's vertex ids k x 3 and
-    barycentric weights k x 3) under forces (k x 3, N), through the model's coupling."""
+    barycentric weights k x 3, on the mesh the model was made from: for a mid-surface model the
+    user's) under forces (k x 3, N), through the model's coupling."""
     vertices = np.ascontiguousarray(np.reshape(vertices, (-1, 3)), dtype=np.int32)
     weights, w = _doubles(np.reshape(weights, (-1, 3)))
     forces, f = _doubles(np.reshape(forces, (-1, 3)))

@@ -161,15 +161,26 @@ def test_barrett_on_a_solid_wall_cup_modelled_as_its_mid_surface(barrett):
     model = thinwall.Model(mesh, material="pp", thickness=4e-4)
     assert model.info["surface"] == "midsurface"
     smap = model.stiffness_map(force=10.0)
-    grasps = thinwall.plan(smap, barrett, top=5, seed=2, approaches=12, rolls=3, spreads=2, depths=1)
+    grasps = thinwall.plan(smap, barrett, top=5, seed=2, approaches=12, rolls=3, spreads=2, depths=1,
+                           forces="least", mass=0.1)
     check_grasps(grasps, barrett, smap.mesh, 3)
     inner = smap.flags & thinwall.stiffness_map.INNER
     for g in grasps[:3]:
         for c in g.contacts:
             assert not any(inner[v] and w > 0 for v, w in zip(c["vertices"], c["weights"])), c
         assert 1e-4 < g.deformation < 2e-2
-    with pytest.raises(ValueError, match="mid-surface"):
-        thinwall.hand.deformation_under(model, grasps[0], grasps[0].forces)
+        # u = G f through the vertices beneath the contacts: under the planner's own equal normal
+        # forces it gives the planner's coupled deflections (to 1e-10 relative).
+        u = thinwall.hand.deformation_under(model, g, g.forces)
+        assert np.allclose(np.linalg.norm(u, axis=1), g.deflections, rtol=1e-10, atol=0)
+    held = [g for g in grasps if "forces" in g.least_forces]
+    assert held, [g.least_forces for g in grasps]
+    for g in held:  # forces="least" computes on a mid-surface model too: the weight held (LP to 1e-7 N)
+        f = np.array(g.least_forces["forces"])
+        assert np.allclose(f.sum(axis=0), [0, 0, 0.1 * 9.80665], atol=1e-7)
+        u = thinwall.hand.deformation_under(model, g, f)
+        assert np.allclose(g.least_forces["deflections"], np.linalg.norm(u, axis=1), rtol=1e-12, atol=0)
+        assert g.least_forces["deformation"] == pytest.approx(max(g.least_forces["deflections"]))
 
 
 @needs_assets

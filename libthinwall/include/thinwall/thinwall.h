@@ -825,7 +825,9 @@ TW_API tw_status tw_hand_grasp_set_json(tw_hand_grasp_set set, const char** json
 TW_API tw_status tw_ferrari_canny(int32_t k, const double* points, const double* normals, double friction,
                                   int32_t cone_edges, const double centre[3], double torque_scale, double* epsilon);
 /* Contact deformation through the coupling matrix: k surface points (k x 3 vertex ids and k x 3
- * barycentric weights), forces (k x 3, N) -> displacements u = G f (k x 3, m). */
+ * barycentric weights), forces (k x 3, N) -> displacements u = G f (k x 3, m). The ids are of the
+ * mesh the model was created from (for a mid-surface model the user's, each vertex taken to the
+ * model vertex beneath it, as tw_hand_plan does). */
 TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const int32_t* vertices,
                                               const double* weights, const double* forces, double* displacements);
 /*---- BLAS kernel and reference timing --------------------------------------------------------*/

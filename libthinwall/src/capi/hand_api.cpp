@@ -325,6 +325,9 @@ TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const i
     require(displacements, f, "displacements");
     if (k < 1) throw Error(tw::Status::invalid_argument, std::string(f) + ": k = " + std::to_string(k) + " must be >= 1");
     const auto& m = *model->model;
+    // A mid-surface model takes vertices of the mesh the user gave (the map's, where the planner's
+    // contacts lie), re-expressed on the model vertices beneath them as the planner does.
+    const Mesh& on = m.transfer ? *m.transfer->user_mesh : *m.mesh;
     std::vector<grasp::SurfacePoint> points(k);
     Eigen::VectorXd load(3 * k);
     for (int32_t i = 0; i < k; ++i) {
@@ -332,12 +335,15 @@ TW_API tw_status tw_model_contact_deformation(tw_model model, int32_t k, const i
         points[i].vertices[a] = vertices[3 * i + a];
         points[i].weights[a] = weights[3 * i + a];
         load[3 * i + a] = forces[3 * i + a];
-        if (vertices[3 * i + a] < 0 || vertices[3 * i + a] >= m.mesh->vertex_count())
+        if (vertices[3 * i + a] < 0 || vertices[3 * i + a] >= on.vertex_count())
           throw Error(tw::Status::invalid_argument, std::string(f) + ": vertex id " + std::to_string(vertices[3 * i + a]) + " out of range");
         if (!std::isfinite(weights[3 * i + a]) || weights[3 * i + a] < 0 || !std::isfinite(forces[3 * i + a]))
           throw Error(tw::Status::invalid_argument, std::string(f) + ": contact " + std::to_string(i) + " has a negative or non-finite weight or force");
       }
     }
+    if (!grasp::onto_model_vertices(m, points))
+      throw Error(tw::Status::invalid_argument, std::string(f) + ": a contact has no mid-surface vertex beneath it "
+                                                                 "(only inner-face or lip vertices, which are never contacts)");
     const Eigen::VectorXd u = grasp::contact_compliance(m, points) * load;
     std::copy(u.data(), u.data() + u.size(), displacements);
   });
