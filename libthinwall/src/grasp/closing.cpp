@@ -85,7 +85,7 @@ double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::
 double near_advance(double gap, double rate, double speed, const ClosingOptions& options) {
   const double certified = (gap - 0.5 * options.tolerance) / speed;
   if (!(rate > 0)) return certified;
-  const double newton = (gap - 0.25 * options.tolerance) / rate, cap = (gap + 2 * options.tolerance) / speed;
+  const double newton = (gap - 0.25 * options.tolerance) / rate, cap = (gap + 6 * options.tolerance) / speed;
   return std::max(certified, std::min(newton, cap));
 }
 

@@ -54,7 +54,7 @@ double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::
 
 // The advance near contact (FCL distance gap): the Newton step that would leave a quarter of the
 // tolerance at the closing rate, at least the certified one (gap over the speed bound) and at most
-// the one that could carry the element two tolerances past the surface (an overshoot is detected
+// the one that could carry the element six tolerances past the surface (an overshoot is detected
 // as an overlap and halved back; rate <= 0: certified only).
 double near_advance(double gap, double rate, double speed, const ClosingOptions& options);
 
