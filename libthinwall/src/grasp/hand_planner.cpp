@@ -61,8 +61,9 @@ int32_t main_vertex(const SurfacePoint& p) {
   return p.vertices[k];
 }
 
-// Per-contact S_n and S_c, S_h at the grasp centre, epsilon; S_d from the given largest deformation.
-void score(const Context& c, HandGrasp& g, double largest) {
+// Per-contact S_n and S_c, S_h at the grasp centre, S_d from the given largest deformation, and
+// epsilon when asked (or when the ranking key needs it; else it stays 0).
+void score(const Context& c, HandGrasp& g, double largest, bool epsilon) {
   const auto& so = c.o.scores;
   g.S_n = g.S_c = 1;
   g.S_n_contact.clear();
@@ -82,6 +83,8 @@ void score(const Context& c, HandGrasp& g, double largest) {
   g.S_h = score::height_score(g.centre.dot(c.up), c.h_min, c.h_max, so);
   g.S_d = score::deformation_score(largest, so);
   g.S_G = g.S_d * g.S_n * g.S_c * g.S_h;
+  g.key = g.S_G;
+  if (!epsilon && c.o.epsilon_weight <= 0) return;
   WrenchSpace space;
   space.friction = c.o.friction;
   space.edges = c.o.cone_edges;
@@ -110,20 +113,25 @@ double own_block_deformation(const Context& c, const HandGrasp& g) {
 // centre from the object's centre along direction (NaN: it never touched).
 double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std::vector<Pose>& links,
                    const Eigen::Vector3d& direction) {
-  double s = c.radius + c.reach + 0.01;
+  double s = c.radius + c.reach + 0.01, safe = s;
+  bool speculative = true;  // Newton steps near contact (closing.hpp), until one overshoots
+  const MotionFn motion = [&](const StepElement&, const Eigen::Vector3d&) { return Eigen::Vector3d(-direction); };
+  std::vector<StepElement> placed;
   for (int step = 0; step < 200 && s > -c.radius; ++step) {
     Pose root = Pose::Identity();
     root.linear() = rotation;
     root.translation() = c.centre + s * direction - rotation * c.hand.palm_centre;
-    double gap = INFINITY;  // to the nearest element, skipping those whose bounding sphere is farther
-    for (const auto& e : c.collision.elements) {
-      const Pose placed = root * links[e.link] * e.origin;
-      if (c.object.box().exteriorDistance(placed * e.centre) - e.radius > gap) continue;
-      const double bound = gripper::element_lower_bound(e, c.object, placed, near_field(c.o.closing));
-      gap = std::min(gap, bound > near_field(c.o.closing) ? bound : gripper::element_distance(e, c.object, placed, nullptr, nullptr, nullptr));
+    placed.clear();
+    for (const auto& e : c.collision.elements) placed.push_back({&e, root * links[e.link] * e.origin, 1.0, 0});
+    const StepLimits limits = step_limits(placed, c.object, c.o.closing, speculative ? motion : MotionFn());
+    if (limits.overlap) {  // a Newton step overshot: halve back towards the last free distance
+      speculative = false;
+      s = 0.5 * (s + safe);
+      continue;
     }
-    if (gap < c.o.closing.tolerance) return s;
-    s -= gap - 0.5 * c.o.closing.tolerance;
+    safe = s;
+    if (limits.gap < c.o.closing.tolerance) return s;
+    s -= limits.advance;
   }
   return NAN;
 }
@@ -147,18 +155,21 @@ bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, 
   g.root.translation() = c.centre + (touch + c.backoffs[k.depth]) * k.direction - rotation * c.hand.palm_centre;
   g.spread = k.spread;
   g.approach = -k.direction;
-  Closure closure = close_hand(c.hand, c.collision, c.object, g.root, k.spread, c.o.closing);
+  ClosingStop stop;  // rejected anyway: closing stops early
+  stop.needed = c.o.min_contacts > 0 ? static_cast<size_t>(c.o.min_contacts) : c.hand.fingers.size();
+  stop.ground = c.ground;
+  stop.up = c.up;
+  Closure closure = close_hand(c.hand, c.collision, c.object, g.root, k.spread, c.o.closing, stop);
   if (!closure.free_at_start) {
     ++stats.rejected_start;
     return false;
   }
-  const size_t needed = c.o.min_contacts > 0 ? static_cast<size_t>(c.o.min_contacts) : c.hand.fingers.size();
-  if (closure.contacts.size() < needed) {
-    ++stats.rejected_contacts;
+  if (closure.below_ground) {
+    ++stats.rejected_ground;
     return false;
   }
-  if (gripper::lowest_point(c.collision, g.root, closure.links, c.up) < c.ground) {
-    ++stats.rejected_ground;
+  if (closure.missing || closure.contacts.size() < stop.needed) {
+    ++stats.rejected_contacts;
     return false;
   }
   if (gripper::collides(c.collision, c.object, g.root, closure.links).collides) {
@@ -183,7 +194,7 @@ bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, 
   g.drives = closure.drives;
   g.values = closure.values;
   g.contacts = std::move(closure.contacts);
-  score(c, g, own_block_deformation(c, g));
+  score(c, g, own_block_deformation(c, g), false);  // epsilon only for the shortlist
   g.estimate = g.S_G;
   ++stats.scored;
   return true;
@@ -298,7 +309,7 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
     if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
     HandGrasp g = std::move(scored[i]);
     g.deformation = deform(model, points, equal_normal_forces(points, o.scores.force));
-    score(c, g, g.deformation.largest);
+    score(c, g, g.deformation.largest, true);
     coupled.push_back(std::move(g));
     ++set.stats.coupled;
   }
