@@ -103,6 +103,7 @@ ObjectCollision::ObjectCollision(MeshPtr mesh) : mesh_(std::move(mesh)) {
   const auto& f = mesh_->faces;
   if (f.rows() == 0) throw Error(Status::mesh, "collision: the object mesh " + mesh_->source + " has no faces");
   bvh_ = bvh_of(v, f);
+  faces_ = std::make_unique<FaceGrid>(*mesh_);
   box_ = Eigen::AlignedBox3d(v.colwise().minCoeff().transpose(), v.colwise().maxCoeff().transpose());
   // About 8 faces per bin on average.
   bins_ = std::clamp(static_cast<int>(std::sqrt(f.rows() / 8.0)), 1, 256);
@@ -226,6 +227,13 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face) {
+  if (element.geometry->getNodeType() == fcl::GEOM_BOX) {
+    const BoxNearest nearest = object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed);
+    if (on_element) *on_element = nearest.on_box;
+    if (on_object) *on_object = nearest.on_object;
+    if (object_face) *object_face = nearest.face;
+    return nearest.distance;
+  }
   fcl::DistanceRequestd request(true);
   fcl::DistanceResultd result;
   fcl::distance(element.geometry.get(), to_fcl(placed), &object.bvh(), fcl::Transform3d::Identity(), request, result);

@@ -7,6 +7,7 @@
 
 #include <fcl/fcl.h>
 
+#include "gripper/box_distance.hpp"
 #include "gripper/distance_field.hpp"
 #include "gripper/parallel_jaw.hpp"
 #include "mesh/mesh.hpp"
@@ -36,8 +37,8 @@ struct GripperCollision {
   std::vector<CollisionElement> elements;
 };
 
-// An object mesh for collision: its OBBRSS BVH and an exact inside test (vertical-ray parity over
-// triangles binned in a 2D grid).
+// An object mesh for collision: its OBBRSS BVH, its faces in a uniform grid (exact box distances)
+// and an exact inside test (vertical-ray parity over triangles binned in a 2D grid).
 class ObjectCollision {
  public:
   explicit ObjectCollision(MeshPtr mesh);
@@ -46,12 +47,15 @@ class ObjectCollision {
   const Mesh& mesh() const { return *mesh_; }
   const fcl::BVHModel<fcl::OBBRSSd>& bvh() const { return *bvh_; }
   const Eigen::AlignedBox3d& box() const { return box_; }
+  // Its faces binned for exact box distances.
+  const FaceGrid& faces() const { return *faces_; }
   // Lower bounds of the distance to the surface (built on first use, 2 mm grid).
   const DistanceField& field() const;
 
  private:
   MeshPtr mesh_;
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_;
+  std::unique_ptr<FaceGrid> faces_;
   Eigen::AlignedBox3d box_;
   int bins_ = 1;
   Eigen::Vector2d bin_origin_, bin_size_;
@@ -83,7 +87,8 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
                     const Eigen::Vector3d& up, const std::vector<bool>* links = nullptr);
 
 // Distance between one element placed at `placed` (object frame) and the object (<= 0 when they
-// overlap), with the nearest points and the object face holding its nearest point.
+// overlap), with the nearest points and the object face holding its nearest point: exact for a
+// box by the object's face grid (0 on overlap), by FCL for any other shape.
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
 

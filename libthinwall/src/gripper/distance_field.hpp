@@ -26,7 +26,11 @@ class DistanceField {
   std::vector<double> bound_;  // per node, x fastest
 };
 
-// Distance from p to the triangle (a, b, c) (closest point by Voronoi regions, Ericson 5.1.5).
+// The point of the triangle (a, b, c) nearest p (by Voronoi regions, Ericson 5.1.5).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                          const Eigen::Vector3d& c);
+
+// Distance from p to the triangle (a, b, c).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                const Eigen::Vector3d& c);
 

@@ -1,0 +1,136 @@
+// The exact box-mesh distance of the closing (issue 12, speed) against FCL's box-vs-BVH distance:
+// random box poses near a built-in capped cylinder and the YCB bleach bottle, clear, touching and
+// intersecting. Tolerance: 1e-9 relative (+1e-12 m) on the distance when clear, overlap agreed;
+// the nearest points lie on the box and on the reported face, as far apart as the distance (1e-12 m).
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "gripper/box_distance.hpp"
+#include "gripper/collision.hpp"
+#include "mesh/build.hpp"
+#include "mesh/primitives.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+struct Counts {
+  int clear = 0, overlapping = 0, touching = 0;
+};
+
+// FCL's distance between the box (sides) at `placed` and the object, and whether FCL sees them collide.
+double fcl_distance(const tw::gripper::ObjectCollision& object, const fcl::Boxd& box, const tw::gripper::Pose& placed,
+                    bool& collides) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = placed.linear();
+  t.translation() = placed.translation();
+  fcl::CollisionRequestd collision_request;
+  fcl::CollisionResultd collision_result;
+  fcl::collide(&box, t, &object.bvh(), fcl::Transform3d::Identity(), collision_request, collision_result);
+  collides = collision_result.isCollision();
+  fcl::DistanceRequestd request(true, true, 1e-14, 1e-14, 1e-14, fcl::GST_INDEP);  // tight GJK tolerances
+  fcl::DistanceResultd result;
+  fcl::distance(&box, t, &object.bvh(), fcl::Transform3d::Identity(), request, result);
+  return result.min_distance;
+}
+
+// The nearest points are consistent: on the box, on the reported face, the distance apart.
+void expect_consistent(const tw::Mesh& mesh, const Eigen::Vector3d& half, const tw::gripper::Pose& placed,
+                       const tw::gripper::BoxNearest& near, int k) {
+  ASSERT_GE(near.face, 0) << k;
+  const Eigen::Vector3d local = placed.inverse() * near.on_box;
+  EXPECT_TRUE(((local.cwiseAbs() - half).array() <= 1e-12).all()) << k << ": " << local.transpose();
+  const double off_face = tw::gripper::point_triangle_distance(near.on_object, mesh.vertices.row(mesh.faces(near.face, 0)),
+                                                               mesh.vertices.row(mesh.faces(near.face, 1)),
+                                                               mesh.vertices.row(mesh.faces(near.face, 2)));
+  EXPECT_LT(off_face, 1e-12) << k;
+  if (near.distance > 0) EXPECT_NEAR((near.on_box - near.on_object).norm(), near.distance, 1e-12) << k;
+}
+
+// Random boxes (sides 2 mm - 4 cm, random orientation) with centres from inside the surface to
+// 3 cm outside, and boxes laid flush on random faces (touching, then 0.1 mm in and out).
+Counts compare_with_fcl(const tw::MeshPtr& mesh, int poses, unsigned seed) {
+  tw::gripper::ObjectCollision object(mesh);
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> u(-1, 1), side(0.002, 0.04), unit(0, 1);
+  const Eigen::Vector3d centre = object.box().center(), extent = object.box().sizes();
+  Counts counts;
+  for (int k = 0; k < poses; ++k) {
+    const fcl::Boxd box(side(random), side(random), side(random));
+    const Eigen::Vector3d half = 0.5 * box.side;
+    tw::gripper::Pose placed = tw::gripper::Pose::Identity();
+    placed.linear() = Eigen::Quaterniond(u(random), u(random), u(random), u(random)).normalized().toRotationMatrix();
+    double flush = NAN;  // signed gap of a box laid on a face
+    if (k % 4 == 3) {
+      const int face = static_cast<int>(unit(random) * (mesh->faces.rows() - 1));
+      const Eigen::Vector3d a = mesh->vertices.row(mesh->faces(face, 0)), b = mesh->vertices.row(mesh->faces(face, 1)),
+                            c = mesh->vertices.row(mesh->faces(face, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+      flush = (k / 4) % 3 == 0 ? 0.0 : (k / 4) % 3 == 1 ? 1e-4 : -1e-4;
+      placed.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+      placed.translation() = (a + b + c) / 3 + (half.z() + flush) * n;
+    } else {
+      placed.translation() = centre + 0.5 * extent.cwiseProduct(Eigen::Vector3d(u(random), u(random), u(random))) * 1.2;
+    }
+    const tw::gripper::BoxNearest ours = object.faces().box_distance(half, placed);
+    bool collides = false;
+    const double theirs = fcl_distance(object, box, placed, collides);
+    expect_consistent(*mesh, half, placed, ours, k);
+    if (flush == 0.0) {  // touching: both at zero within rounding
+      ++counts.touching;
+      EXPECT_LT(ours.distance, 1e-12) << k;
+      EXPECT_LT(theirs, 1e-9) << k;  // FCL: -1 when it sees them collide
+      continue;
+    }
+    EXPECT_EQ(ours.distance == 0, collides) << k << ": ours " << ours.distance << ", FCL " << theirs;
+    if (collides) {
+      ++counts.overlapping;
+      EXPECT_LE(theirs, 0) << k;
+    } else {
+      ++counts.clear;
+      EXPECT_NEAR(ours.distance, theirs, 1e-9 * theirs + 1e-12) << k;
+    }
+  }
+  return counts;
+}
+
+}  // namespace
+
+// 4000 poses about a built-in capped cylinder (r 4 cm, h 12 cm, 48 x 12).
+TEST(InternalBoxDistance, MatchesFclOnACappedCylinder) {
+  const auto mesh = tw::capped_cylinder(0.04, 0.12, 48, 12, "<capped cylinder>");
+  const Counts counts = compare_with_fcl(mesh, 4000, 11);
+  std::printf("clear %d, overlapping %d, touching %d\n", counts.clear, counts.overlapping, counts.touching);
+  EXPECT_GT(counts.clear, 1000);
+  EXPECT_GT(counts.overlapping, 500);
+  EXPECT_GT(counts.touching, 200);
+}
+
+// 2000 poses about the YCB bleach bottle as scanned (no remeshing).
+TEST(InternalBoxDistance, MatchesFclOnTheBleachBottle) {
+  TW_REQUIRE_ASSETS();
+  tw::Vertices vertices;
+  tw::Faces faces;
+  const std::string path = tw_test::asset("objects/ycb_021_bleach_cleanser/nontextured.stl");
+  tw::read_mesh_file(path, 1.0, vertices, faces);
+  const auto mesh = tw::build_mesh(vertices, faces, tw::MeshOptions(), path);
+  const Counts counts = compare_with_fcl(mesh, 2000, 12);
+  std::printf("%lld faces: clear %d, overlapping %d, touching %d\n", static_cast<long long>(mesh->faces.rows()),
+              counts.clear, counts.overlapping, counts.touching);
+  EXPECT_GT(counts.clear, 500);
+  EXPECT_GT(counts.overlapping, 200);
+  EXPECT_GT(counts.touching, 100);
+}
+
+// A box and a single triangle at known gaps: a face 1 cm above, an edge crossing it, a corner into it.
+TEST(InternalBoxDistance, BoxTriangleAtKnownGaps) {
+  const Eigen::Vector3d half(0.01, 0.02, 0.03);
+  const Eigen::Vector3d a(-1, -1, 0.04), b(1, -1, 0.04), c(0, 1, 0.04);  // the plane z = 0.04, over the box
+  EXPECT_NEAR(tw::gripper::box_triangle_distance(half, a, b, c).distance, 0.01, 1e-15);
+  const Eigen::Vector3d shift(0, 0, -0.0105);
+  EXPECT_EQ(tw::gripper::box_triangle_distance(half, a + shift, b + shift, c + shift).distance, 0);
+  // A sliver beside the x face, edge parallel to the box's z edges: 5 mm off the x = 0.01 face's edge.
+  const Eigen::Vector3d p(0.015, 0.025, -0.1), q(0.015, 0.025, 0.1), r(0.5, 0.5, 0);
+  EXPECT_NEAR(tw::gripper::box_triangle_distance(half, p, q, r).distance, std::hypot(0.005, 0.005), 1e-15);
+}
