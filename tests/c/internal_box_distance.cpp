@@ -29,7 +29,7 @@ double fcl_distance(const tw::gripper::ObjectCollision& object, const fcl::Boxd&
   fcl::CollisionResultd collision_result;
   fcl::collide(&box, t, &object.bvh(), fcl::Transform3d::Identity(), collision_request, collision_result);
   collides = collision_result.isCollision();
-  fcl::DistanceRequestd request(true, true, 1e-14, 1e-14, 1e-14, fcl::GST_INDEP);  // tight GJK tolerances
+  fcl::DistanceRequestd request(true, false, 0, 0, 1e-13);  // a tight GJK tolerance (default 1e-6 m)
   fcl::DistanceResultd result;
   fcl::distance(&box, t, &object.bvh(), fcl::Transform3d::Identity(), request, result);
   return result.min_distance;

@@ -70,9 +70,16 @@ double point_box_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& p)
 }  // namespace
 
 BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                 const Eigen::Vector3d& c) {
+                                 const Eigen::Vector3d& c, double beyond) {
   const Eigen::Vector3d v[3] = {a, b, c};
   BoxNearest out;
+  // Lower bounds: the triangle's own box against the box, and its plane against the box.
+  const Eigen::Vector3d gap = (a.cwiseMin(b).cwiseMin(c) - half).cwiseMax(-half - a.cwiseMax(b).cwiseMax(c)).cwiseMax(0.0);
+  const Eigen::Vector3d normal = (b - a).cross(c - a);
+  const double length = normal.norm();
+  const double plane = length > 0 ? (std::fabs(normal.dot(a)) - half.dot(normal.cwiseAbs())) / length : 0.0;
+  out.distance = std::max(gap.norm(), plane);
+  if (out.distance >= beyond) return out;
   if (overlaps(half, v)) {
     out.distance = 0;
     out.on_object = closest_point_on_triangle(Eigen::Vector3d::Zero(), a, b, c);
@@ -173,7 +180,7 @@ BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isom
       if (bound >= best.distance) break;
       const Eigen::Vector3d* corner = &corner_[3 * size_t(slot)];
       BoxNearest here = box_triangle_distance(half, to_box * (corner[0] - centre), to_box * (corner[1] - centre),
-                                              to_box * (corner[2] - centre));
+                                              to_box * (corner[2] - centre), best.distance);
       if (here.distance < best.distance) best = here, best.face = face_[slot];
       if (best.distance == 0) break;
     }

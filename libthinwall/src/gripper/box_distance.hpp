@@ -21,9 +21,10 @@ struct BoxNearest {
 };
 
 // Exact distance between the box |x_i| <= half_i and the triangle (a, b, c), all in the box frame;
-// the nearest points in the box frame.
+// the nearest points in the box frame. A distance at or beyond `beyond` may be only a lower bound
+// (the triangle's box or plane clear of the box by that much), without nearest points.
 BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                 const Eigen::Vector3d& c);
+                                 const Eigen::Vector3d& c, double beyond = INFINITY);
 
 // A mesh's faces binned by their centroids in a uniform grid over its box.
 class FaceGrid {
