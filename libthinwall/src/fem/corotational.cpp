@@ -174,29 +174,52 @@ Vector18 corotational_response(const CorotationalTriangle& element, const std::a
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) projector.block<3, 3>(6 * a, 6 * b) -= Matrix3::Identity() / 3;
 
-  Matrix18 h = Matrix18::Identity();
+  std::array<Matrix3, 3> h;  // H = diag(I, H_0, I, H_1, I, H_2)
   Vector18 f_hat = f_local;
   for (int a = 0; a < 3; ++a) {
-    h.block<3, 3>(6 * a + 3, 6 * a + 3) = inverse_jacobian(theta[a]);
-    f_hat.segment<3>(6 * a + 3) = h.block<3, 3>(6 * a + 3, 6 * a + 3).transpose() * f_local.segment<3>(6 * a + 3);
+    h[a] = inverse_jacobian(theta[a]);
+    f_hat.segment<3>(6 * a + 3) = h[a].transpose() * f_local.segment<3>(6 * a + 3);
   }
   const Vector18 f_projected = projector.transpose() * f_hat;
   Vector18 force;
   for (int k = 0; k < 6; ++k) force.segment<3>(3 * k) = frame.transpose() * f_projected.segment<3>(3 * k);
   if (!tangent) return force;
 
-  const Matrix18 hp = h * projector;
-  Matrix18 k_local = hp.transpose() * element.local_stiffness * hp;
+  // H P: P with the rotational rows of each corner turned by its H_a (H is I elsewhere).
+  Matrix18 hp = projector;
+  for (int a = 0; a < 3; ++a) hp.middleRows<3>(6 * a + 3) = h[a] * projector.middleRows<3>(6 * a + 3);
+  // (H P)^T K_l (H P) by the two uncoupled 9x9 parts of K_l (membrane u v theta_z, bending
+  // w theta_x theta_y), a third of the dense product's work.
+  Matrix18 k_local;
+  {
+    static const int part_dof[2][3] = {{0, 1, 5}, {2, 3, 4}};
+    Eigen::Matrix<double, 9, 18> rows, product;
+    Eigen::Matrix<double, 9, 9> part;
+    for (int q = 0; q < 2; ++q) {
+      for (int i = 0; i < 9; ++i) {
+        const int di = 6 * (i / 3) + part_dof[q][i % 3];
+        rows.row(i) = hp.row(di);
+        for (int j = 0; j < 9; ++j) part(i, j) = element.local_stiffness(di, 6 * (j / 3) + part_dof[q][j % 3]);
+      }
+      product.noalias() = part * rows;
+      if (q == 0)
+        k_local.noalias() = rows.transpose() * product;
+      else
+        k_local.noalias() += rows.transpose() * product;
+    }
+  }
   Matrix18x3 f_nm, f_n = Matrix18x3::Zero();
   for (int k = 0; k < 6; ++k) f_nm.block<3, 3>(3 * k, 0) = spin(f_projected.segment<3>(3 * k));
   for (int a = 0; a < 3; ++a) f_n.block<3, 3>(6 * a, 0) = spin(f_hat.segment<3>(6 * a));
   k_local.noalias() -= f_nm * g;                                  // K_GR: rotation of the frame
   k_local.noalias() -= g.transpose() * (f_n.transpose() * projector);  // K_GP: change of the lever
   k_local += fitter_geometric_stiffness(plane, lever.transpose() * f_hat, projector);
-  Matrix18 lambda = Matrix18::Zero();
-  for (int a = 0; a < 3; ++a)
-    lambda.block<3, 3>(6 * a + 3, 6 * a + 3) = moment_correction(theta[a], f_local.segment<3>(6 * a + 3));
-  k_local.noalias() += projector.transpose() * (lambda * hp);     // K_GM
+  // K_GM = P^T Lambda H P, Lambda nonzero only in the rotational blocks of the corners.
+  for (int a = 0; a < 3; ++a) {
+    const Matrix3x18 lambda_hp =
+        moment_correction(theta[a], f_local.segment<3>(6 * a + 3)) * hp.middleRows<3>(6 * a + 3);
+    k_local.noalias() += projector.middleRows<3>(6 * a + 3).transpose() * lambda_hp;
+  }
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)
       tangent->block<3, 3>(3 * i, 3 * j).noalias() = frame.transpose() * k_local.block<3, 3>(3 * i, 3 * j) * frame;

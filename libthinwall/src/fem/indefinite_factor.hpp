@@ -1,6 +1,11 @@
-// LDL^T factorization of a symmetric, possibly indefinite matrix (CHOLMOD simplicial LDL^T) with
-// its inertia: the number of negative pivots, which counts the negative eigenvalues (Sylvester).
-// One symbolic analysis serves every matrix of the same pattern (the tangents of a path).
+// The factor of a symmetric, possibly indefinite matrix (a tangent along a path) with its
+// inertia: the number of negative pivots, which counts the negative eigenvalues (Sylvester).
+// While the matrix is positive definite (0 negative pivots) the factor is the supernodal Cholesky
+// of fem/cholesky.hpp, whose symbolic analysis is made once and reused for every matrix of the
+// pattern; where that Cholesky fails (not positive definite) it is CHOLMOD's simplicial LDL^T,
+// analysed the first time it is needed, which gives the count. After an indefinite matrix the
+// next one goes to the LDL^T first (back to the Cholesky once the count is 0 again), so a path
+// past a limit point does not pay a failed Cholesky on every tangent.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -11,18 +16,21 @@ namespace tw::fem {
 
 class IndefiniteFactor {
  public:
-  // Analyzes the pattern of a (its values are not used).
-  explicit IndefiniteFactor(const LowerCsc& pattern);
+  // A factor for matrices of one pattern (given by the first factorize), on `threads` threads.
+  explicit IndefiniteFactor(int threads);
   ~IndefiniteFactor();
+  IndefiniteFactor(const IndefiniteFactor&) = delete;
+  IndefiniteFactor& operator=(const IndefiniteFactor&) = delete;
 
-  // Factors a matrix of the analyzed pattern. Returns false (never throws) when a pivot is zero
-  // or not finite: the matrix is singular there. Negative pivots are fine.
+  // Factors a matrix (every call the same pattern). Returns false (never throws) when it is
+  // singular: a zero or non-finite pivot, or a non-finite entry. Negative pivots are fine.
   bool factorize(const LowerCsc& a);
   // Negative pivots of the last successful factorization.
   int32_t negative_pivots() const;
-  // x = A^-1 b for one right-hand side of length n.
+  // Numeric factorizations so far: every Cholesky tried (a failed one included) and LDL^T.
+  int factorizations() const;
+  // x = A^-1 b for one right-hand side of length n (after a successful factorize).
   void solve(const double* b, double* x) const;
-  int32_t size() const;
 
  private:
   struct Impl;

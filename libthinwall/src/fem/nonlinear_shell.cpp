@@ -37,7 +37,10 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
                                          std::vector<Matrix18>* element_tangents) const {
   const Eigen::Index nf = faces_.rows();
   std::vector<Vector18> forces(nf);
-  auto element = [&](Eigen::Index f, Matrix18* k) {
+  std::vector<Matrix18> own;  // element tangents only the assembly needs
+  std::vector<Matrix18>* tangents = element_tangents ? element_tangents : tangent ? &own : nullptr;
+  if (tangents) tangents->resize(nf);
+  parallel_for(Eigen::Index(0), nf, threads_, [&](Eigen::Index f) {
     std::array<Eigen::Vector3d, 3> position;  // corner displacements
     std::array<Eigen::Matrix3d, 3> rotation;
     for (int a = 0; a < 3; ++a) {
@@ -45,22 +48,9 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
       position[a] = state.displacement[v];
       rotation[a] = state.rotation[v];
     }
-    forces[f] = corotational_response(elements_[f], position, rotation, k);
-  };
-  if (element_tangents) element_tangents->resize(nf);
-  if (tangent) {
-    *tangent = assemble_elements(
-        static_cast<int32_t>(vertices_.rows()), faces_, dofs_,
-        [&](Eigen::Index f) {
-          Matrix18 k;
-          element(f, &k);
-          if (element_tangents) (*element_tangents)[f] = k;
-          return Matrix18((k + k.transpose()) / 2);
-        },
-        1.0, threads_);
-  } else {
-    parallel_for(Eigen::Index(0), nf, threads_, [&](Eigen::Index f) { element(f, nullptr); });
-  }
+    forces[f] = corotational_response(elements_[f], position, rotation, tangents ? &(*tangents)[f] : nullptr);
+  });
+  if (tangent) *tangent = symmetric_tangent(*tangents);
   Eigen::VectorXd out = Eigen::VectorXd::Zero(dofs_.count);
   for (Eigen::Index f = 0; f < nf; ++f)
     for (int a = 0; a < 3; ++a)
@@ -69,6 +59,15 @@ Eigen::VectorXd NonlinearShell::evaluate(const ShellState& state, LowerCsc* tang
         if (eq >= 0) out[eq] += forces[f][6 * a + d];
       }
   return out;
+}
+
+LowerCsc NonlinearShell::symmetric_tangent(const std::vector<Matrix18>& element_tangents) const {
+  if (element_tangents.size() != static_cast<size_t>(faces_.rows()))
+    throw Error(Status::internal, "nonlinear shell: element tangents of another mesh");
+  return assemble_elements(
+      static_cast<int32_t>(vertices_.rows()), faces_, dofs_,
+      [&](Eigen::Index f) { return Matrix18((element_tangents[f] + element_tangents[f].transpose()) / 2); }, 1.0,
+      threads_);
 }
 
 Eigen::VectorXd NonlinearShell::multiply(const std::vector<Matrix18>& element_tangents, const Eigen::VectorXd& x) const {

@@ -29,9 +29,11 @@ class NonlinearShell {
   ShellState initial_state() const;
   // Internal force in the reduced equations; the symmetric part of the tangent when not null
   // (its pattern is the same for every state), and the full (unsymmetric) element tangents
-  // when element_tangents is not null as well.
+  // when element_tangents is not null.
   Eigen::VectorXd evaluate(const ShellState& state, LowerCsc* tangent,
                            std::vector<Matrix18>* element_tangents = nullptr) const;
+  // The symmetric part of the tangent assembled from element tangents of evaluate.
+  LowerCsc symmetric_tangent(const std::vector<Matrix18>& element_tangents) const;
   // K x in the reduced equations for element tangents of evaluate.
   Eigen::VectorXd multiply(const std::vector<Matrix18>& element_tangents, const Eigen::VectorXd& x) const;
   // Adds a reduced increment: translations add, rotations compose as exp([dw]x) R.
@@ -41,6 +43,7 @@ class NonlinearShell {
 
   const DofNumbering& dofs() const { return dofs_; }
   int32_t equations() const { return dofs_.count; }
+  int threads() const { return threads_; }
 
  private:
   Vertices vertices_;

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 
 #include <Eigen/Dense>
 
@@ -20,39 +19,60 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0) {
   return text;
 }
 
+// The last two converged increments of a path and their load increments (empty before those steps).
+struct LastSteps {
+  Eigen::VectorXd previous, before;
+  double previous_dlambda = 0, before_dlambda = 0;
+  bool inertia_changed = false;  // the inertia differs between the last point and the one before
+};
+
 class Tracer {
  public:
   Tracer(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& options, PathResult& result)
       : shell_(shell), load_(load), o_(options), result_(result), load_norm_(load.norm()),
-        weight_(Eigen::VectorXd::Zero(shell.equations())) {
+        weight_(Eigen::VectorXd::Zero(shell.equations())), factor_(shell.threads()) {
     const DofNumbering& dofs = shell.dofs();
     for (size_t d = 0; d < dofs.equation.size(); ++d)
       if (dofs.equation[d] >= 0 && d % 6 < 3) weight_[dofs.equation[d]] = 1.0;  // translations only
-    shell_.evaluate(shell_.initial_state(), &tangent_);
-    factor_ = std::make_unique<IndefiniteFactor>(tangent_);
   }
 
-  // Factors the tangent at a state; false when it is singular.
+  // Factors the tangent at a state (its symmetric part; the full element tangents are kept for
+  // the unsymmetric solves); false when it is singular.
   bool factor_at(const ShellState& state) {
     shell_.evaluate(state, &tangent_, o_.unsymmetric_iterations > 0 ? &element_tangents_ : nullptr);
-    ++result_.factorizations;
-    return factor_->factorize(tangent_);
+    const bool regular = factor_.factorize(tangent_);
+    result_.factorizations = factor_.factorizations();
+    changed_ = true;
+    return regular;
   }
-  int32_t negative_pivots() const { return factor_->negative_pivots(); }
+  // True when the last factorization was made in the last step at an iterate that the step's
+  // later corrections moved by at most 10 % of the step's increment (translations): its inertia
+  // and factor then serve the converged point (an eigenvalue would have to cross zero within
+  // those last corrections for the count to differ).
+  bool factored_near(const Eigen::VectorXd& increment) const {
+    if (!factored_in_step_) return false;
+    const Eigen::VectorXd since = increment - factored_increment_;
+    return dot(since, since) <= 1e-2 * dot(increment, increment);
+  }
+  // Whether the factor changed since the last forget_changes.
+  bool changed() const { return changed_; }
+  void forget_changes() { changed_ = false; }
+  int32_t negative_pivots() const { return factor_.negative_pivots(); }
   // The reference load at a state.
   Eigen::VectorXd load_at(const ShellState& state) const {
     return o_.follower_load ? o_.follower_load(state) : load_;
   }
 
-  // x = K^-1 b for the full (unsymmetric) consistent tangent: GMRES preconditioned by the
-  // factor of its symmetric part (which alone is the answer without element tangents). With a
-  // follower load and a state, K includes its load stiffness -load d(f)/du at that state
-  // (central differences of the follower load along each Krylov vector).
-  Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0) const {
+  // x = K^-1 b for the full (unsymmetric) consistent tangent: GMRES to relative residual
+  // `tolerance`, preconditioned by the factor of its symmetric part (which alone is the answer
+  // without element tangents). With a follower load and a state, K includes its load stiffness
+  // -load d(f)/du at that state (central differences of the follower load along each Krylov vector).
+  Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0,
+                        double tolerance = 1e-10, bool krylov = true) const {
     Eigen::VectorXd x(b.size());
-    factor_->solve(b.data(), x.data());
+    factor_.solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
-    if (m <= 0 || element_tangents_.empty()) return x;
+    if (m <= 0 || element_tangents_.empty() || !krylov) return x;
     const double beta = b.norm();
     if (!(beta > 0)) return x;
     std::vector<Eigen::VectorXd> v{b / beta}, z;
@@ -61,8 +81,12 @@ class Tracer {
     g[0] = beta;
     int used = 0;
     for (int j = 0; j < m; ++j) {
-      z.emplace_back(b.size());
-      factor_->solve(v[j].data(), z[j].data());
+      if (j == 0) {
+        z.push_back(x / beta);  // M^-1 v_0, solved above
+      } else {
+        z.emplace_back(b.size());
+        factor_.solve(v[j].data(), z[j].data());
+      }
       Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
       if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
       for (int i = 0; i <= j; ++i) {
@@ -84,7 +108,7 @@ class Tracer {
       g[j + 1] = -sn[j] * g[j];
       g[j] *= cs[j];
       used = j + 1;
-      if (std::abs(g[j + 1]) <= 1e-10 * beta || !(w_norm > 0)) break;
+      if (std::abs(g[j + 1]) <= tolerance * beta || !(w_norm > 0)) break;
       v.push_back(w / w_norm);
     }
     const Eigen::VectorXd y = h.topLeftCorner(used, used).triangularView<Eigen::Upper>().solve(g.head(used));
@@ -110,21 +134,40 @@ class Tracer {
   // the tangent is singular, so while the inertia is that of the previous point the previous
   // step's sign holds; else (and on the first step) the predictor follows the previous
   // increment. ut is the tangent displacement K^-1 f at `from`.
-  double predictor_sign(const Eigen::VectorXd& previous, double previous_dlambda, bool inertia_changed,
-                        const Eigen::VectorXd& ut) const {
-    if (!previous.size()) return 1.0;
-    if (!inertia_changed && previous_dlambda != 0) return previous_dlambda > 0 ? 1.0 : -1.0;
-    return dot(previous, ut) < 0 ? -1.0 : 1.0;
+  double predictor_sign(const LastSteps& last, const Eigen::VectorXd& ut) const {
+    if (!last.previous.size()) return 1.0;
+    if (!last.inertia_changed && last.previous_dlambda != 0) return last.previous_dlambda > 0 ? 1.0 : -1.0;
+    return dot(last.previous, ut) < 0 ? -1.0 : 1.0;
   }
 
-  // One step from `from` (whose tangent is factored). Arc length when arc > 0 (cylindrical, radius
-  // arc, predictor sign from predictor_sign), else load control by dlambda. False when it fails.
-  bool step(const PathPoint& from, double arc, double dlambda, const Eigen::VectorXd& previous,
-            double previous_dlambda, bool inertia_changed, PathPoint& out, Eigen::VectorXd& increment) {
-    const Eigen::VectorXd ut0 = solve(load_at(from.state), &from.state, from.load);
-    if (arc > 0)
-      dlambda = predictor_sign(previous, previous_dlambda, inertia_changed, ut0) * arc / std::sqrt(dot(ut0, ut0));
-    increment = dlambda * ut0;
+  // The predictor of an arc-length step of the given radius from the last point (ut = K^-1 f
+  // there): the increment, and the load increment returned. After two steps, the parabola
+  // through the last three points in the arc parameter extrapolated by the radius (it follows a
+  // bending path far closer than the tangent); before, along ut with the sign of predictor_sign.
+  // Either is scaled to the radius.
+  double predict_arc(const Eigen::VectorXd& ut, const LastSteps& last, double radius, Eigen::VectorXd& increment) const {
+    if (!last.before.size()) {
+      const double dlambda = predictor_sign(last, ut) * radius / std::sqrt(dot(ut, ut));
+      increment = dlambda * ut;
+      return dlambda;
+    }
+    // Newton's form through arc parameters 0, -a1, -a1 - a2 (the last point and the two before).
+    const double a1 = std::sqrt(dot(last.previous, last.previous)), a2 = std::sqrt(dot(last.before, last.before));
+    const double c = radius * (radius + a1) / (a1 + a2);
+    const double w1 = (radius + c) / a1, w2 = c / a2;
+    increment = w1 * last.previous - w2 * last.before;
+    const double scale = radius / std::sqrt(dot(increment, increment));
+    increment *= scale;
+    return scale * (w1 * last.previous_dlambda - w2 * last.before_dlambda);
+  }
+
+  // One step from `from` (whose tangent is factored; ut0 = K^-1 f there) starting at the
+  // predicted increment and load increment. Arc length when arc > 0 (cylindrical, radius arc),
+  // else load control. False when it fails.
+  bool step(const PathPoint& from, const Eigen::VectorXd& ut0, const Eigen::VectorXd& predicted, double dlambda,
+            double arc, PathPoint& out, Eigen::VectorXd& increment) {
+    increment = predicted;
+    factored_in_step_ = false;
     out.state = from.state;
     shell_.update(out.state, increment);
     out.load = from.load + dlambda;
@@ -135,17 +178,22 @@ class Tracer {
       const Eigen::VectorXd r = out.load * reference - shell_.evaluate(out.state, nullptr);
       const double norm = r.norm();
       if (!std::isfinite(norm)) return false;
-      if (norm <= o_.tolerance * std::max(std::abs(out.load), 1e-3 * o_.final_load) * load_norm_) {
+      const double target = o_.tolerance * std::max(std::abs(out.load), 1e-3 * o_.final_load) * load_norm_;
+      if (norm <= target) {
         out.iterations = it;
         return true;
       }
       if (it == o_.max_iterations) return false;
-      if (o_.full_newton || (it > 0 && norm > 0.25 * previous_residual)) {
+      const bool refactor = o_.full_newton || (it > 0 && norm > 0.25 * previous_residual);
+      if (refactor) {
         if (!factor_at(out.state)) return false;
+        factored_increment_ = increment;
+        factored_in_step_ = true;
         ut = solve(reference, &out.state, out.load);
       }
       previous_residual = norm;
-      const Eigen::VectorXd ur = solve(r, &out.state, out.load);
+      // Inexact Newton: the correction need only bring the residual well below the target.
+      const Eigen::VectorXd ur = solve(r, &out.state, out.load, std::clamp(0.1 * target / norm, 1e-10, 1e-3), refactor);
       double dl = 0;
       if (arc > 0) {
         const Eigen::VectorXd base = increment + ur;
@@ -181,7 +229,10 @@ class Tracer {
   Eigen::VectorXd weight_;
   LowerCsc tangent_;
   std::vector<Matrix18> element_tangents_;
-  std::unique_ptr<IndefiniteFactor> factor_;
+  IndefiniteFactor factor_;
+  bool changed_ = false;
+  bool factored_in_step_ = false;      // the last step factored at one of its iterates,
+  Eigen::VectorXd factored_increment_;  // where its increment was this
 };
 
 // Refines the first critical point: the load maximum for a limit point (parabola through the
@@ -239,9 +290,11 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
   const bool arc_control = o.control == PathControl::arc_length;
   const Eigen::VectorXd first = tracer.solve(tracer.load_at(r.points.front().state));
   r.initial_response = first;
+  Eigen::VectorXd response = first;  // K^-1 f at the last point, shared by its checks and the next step
   const double arc0 = o.first_increment * std::sqrt(tracer.dot(first, first));
   double size = arc_control ? arc0 : o.first_increment, limit = o.max_growth * size;
-  Eigen::VectorXd previous, increment;
+  LastSteps history;
+  Eigen::VectorXd increment;
   size_t station = 0;
   int failures = 0;
   for (int n = 0; n < o.max_steps; ++n) {
@@ -255,23 +308,21 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     if (!arc_control && station < o.stations.size()) dlambda = std::min(dlambda, o.stations[station] - from.load);
     double radius = arc_control ? size : 0;
     const size_t count = r.points.size();
-    const double previous_dlambda = count > 1 ? from.load - r.points[count - 2].load : 0.0;
-    const bool inertia_changed = count > 1 && from.negative_pivots != r.points[count - 2].negative_pivots;
+    history.inertia_changed = count > 1 && from.negative_pivots != r.points[count - 2].negative_pivots;
+    Eigen::VectorXd predicted;
+    double step_load = radius > 0 ? tracer.predict_arc(response, history, radius, predicted) : dlambda;
     // An arc-length step that would pass final_load on a rising branch lands on it by load control.
-    if (arc_control && previous.size()) {
-      const Eigen::VectorXd ut = tracer.solve(tracer.load_at(from.state));
-      const double predicted =
-          from.load + tracer.predictor_sign(previous, previous_dlambda, inertia_changed, ut) * size / std::sqrt(tracer.dot(ut, ut));
-      if (predicted > o.final_load) {
-        radius = 0;
-        dlambda = o.final_load - from.load;
-      }
+    if (radius > 0 && history.previous.size() && from.load + step_load > o.final_load) {
+      radius = 0;
+      step_load = o.final_load - from.load;
     }
+    if (radius == 0) predicted = step_load * response;
     PathPoint next;
-    bool converged = tracer.step(from, radius, dlambda, previous, previous_dlambda, inertia_changed, next, increment);
+    tracer.forget_changes();
+    bool converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
     // The corrector may settle on the arc's intersection behind the start, which retraces the
     // path: refused like a failed step (the displacement keeps its direction through a limit point).
-    if (converged && radius > 0 && previous.size() && tracer.dot(increment, previous) < 0) converged = false;
+    if (converged && radius > 0 && history.previous.size() && tracer.dot(increment, history.previous) < 0) converged = false;
     if (!converged) {
       ++r.cutbacks;
       r.notes.push_back(format("step from load %.6g did not converge; cut back to %.3g of its size", from.load, 0.5));
@@ -280,23 +331,26 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
         r.notes.push_back(format("gave up at load %.6g after %.0f cut-backs", from.load, failures));
         break;
       }
-      if (!tracer.factor_at(from.state)) break;  // restore the start's tangent
+      if (tracer.changed() && !tracer.factor_at(from.state)) break;  // restore the start's tangent
       continue;
     }
     failures = 0;
     next.measure = o.measure ? o.measure(next.state) : 0;
-    const bool regular = tracer.factor_at(next.state);
+    const bool regular = tracer.factored_near(increment) || tracer.factor_at(next.state);
     next.negative_pivots = regular ? tracer.negative_pivots() : -1;
     arc.push_back(arc.back() + std::sqrt(tracer.dot(increment, increment)));
-    previous = increment;
+    history.before = std::move(history.previous);
+    history.before_dlambda = history.previous_dlambda;
+    history.previous = increment;
+    history.previous_dlambda = next.load - from.load;
     r.points.push_back(std::move(next));
     const PathPoint& last = r.points.back();
+    if (regular) response = tracer.solve(tracer.load_at(last.state), &last.state, last.load);
     if (r.critical == CriticalKind::none && last.negative_pivots != r.points.front().negative_pivots) {
       r.critical_index = r.points.size() - 2;
       // Past a limit point the load-direction tangent turns against the path; past a
       // bifurcation on the primary path it does not.
-      const Eigen::VectorXd ut = tracer.solve(tracer.load_at(last.state));
-      r.critical = regular && tracer.dot(previous, ut) >= 0 ? CriticalKind::bifurcation : CriticalKind::limit;
+      r.critical = regular && tracer.dot(history.previous, response) >= 0 ? CriticalKind::bifurcation : CriticalKind::limit;
     }
     if (!regular) {
       r.notes.push_back(format("the tangent is singular at load %.6g; stopped there", last.load));

@@ -1,7 +1,9 @@
 // Path following for the nonlinear shell (fem/nonlinear_shell.hpp) under a proportional load
 // lambda f: Newton-Raphson under load control, or Crisfield's cylindrical arc length (which passes
-// limit points), with adaptive steps and cut-backs. The inertia of the tangent (negative pivots
-// of its LDL^T) marks limit and bifurcation points; a negative pivot is never an error here.
+// limit points; after two steps its predictor is the parabola through the last three points),
+// with adaptive steps and cut-backs. The inertia of the tangent at each point (negative pivots,
+// fem/indefinite_factor.hpp: 0 while the supernodal Cholesky succeeds, else counted by an LDL^T)
+// marks limit and bifurcation points; a negative pivot is never an error here.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -36,12 +38,15 @@ struct PathOptions {
   double max_growth = 4.0;
   // Converged when |residual| <= tolerance x max(|lambda|, 1e-3 final_load) |f|.
   double tolerance = 1e-8;
-  // Full Newton (a new tangent every iteration) or modified Newton (the step's first tangent,
-  // refreshed when the residual falls by less than a factor 4 in an iteration).
+  // Full Newton (a new tangent every iteration) or modified Newton (the tangent the step starts
+  // on, factored anew at an iterate where the residual falls by less than a factor 4; the factor
+  // of such an iterate within 10 % of the step's increment from the converged point also gives
+  // that point's inertia, else the point is factored).
   bool full_newton = true;
-  // Solves use the full (unsymmetric) consistent tangent by at most this many GMRES iterations
-  // preconditioned with the symmetric part's LDL^T, which restores Newton's quadratic
-  // convergence under moments; 0 = the symmetric part alone.
+  // Solves with a tangent factored at the current iterate use the full (unsymmetric) consistent
+  // tangent by at most this many GMRES iterations preconditioned with the factor of its
+  // symmetric part, which restores Newton's quadratic convergence under moments (modified
+  // Newton's other iterations solve with the factor alone); 0 = the symmetric part alone.
   int unsymmetric_iterations = 20;
   // Stop when the measure (below) exceeds this.
   double max_measure = std::numeric_limits<double>::infinity();
@@ -70,7 +75,7 @@ struct PathResult {
   std::vector<PathPoint> points;  // points[0] is the undeformed state
   Eigen::VectorXd initial_response;  // K_0^-1 load: the linear response to the reference load
   int cutbacks = 0;               // steps that did not converge and were cut back
-  int factorizations = 0;
+  int factorizations = 0;         // numeric factorizations of the tangent (fem/indefinite_factor.hpp)
   std::vector<std::string> notes; // one line per cut-back and for the reason the path stopped
   bool completed = false;         // reached final_load (or max_measure) without giving up
   // First critical point: where the negative-pivot count first rises.
