@@ -1,14 +1,16 @@
 """Cost of one nonlinear pinch curve (tw_model_pinch_curve, 20 steps to 10 N at mid-body) and of
 the top-10 nonlinear force window (rank_point_contacts with the model) on the ~12k-vertex
-thinwall.shapes.bottle, in units of the model's own factorization (the numeric Cholesky of
-build_model, timed in the same run; issue 14 target for the curve: at most 30). Run from the
-checkout:
+thinwall.shapes.bottle, in units of the model's own factorization: wall time divided by the
+numeric Cholesky of build_model, timed in the same run (the median of three builds, before and
+after the curve, as the shared machine's load varies; all three and the load average are
+printed). Issue 14 target for the curve: at most 30. Run from the checkout:
 
     THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python bench/pinch_curve.py [--vertices 12000] [--no-window]
 """
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -29,6 +31,7 @@ def main():
     mesh, thickness = shapes.bottle_with_vertices(args.vertices)
     model = Model(mesh, material="pet", thickness=thickness)
     info = model.info
+    units = [info["numeric_seconds"]]
     v = np.asarray(model.mesh.vertices)
     n = np.asarray(model.mesh.normals)
     wall = np.where(np.abs(n[:, 2]) < 0.2)[0]
@@ -36,11 +39,14 @@ def main():
     start = time.perf_counter()
     curve = model.pinch_curve(x, force_max=args.force, steps=args.steps)
     seconds = time.perf_counter() - start
-    unit = info["numeric_seconds"]
-    print(f"bottle {info['vertices']} vertices, {info['dofs']} dofs; model factorization "
-          f"{unit:.3f} s (assembly {info['assembly_seconds']:.3f} s)")
+    for _ in range(2):  # the same factorization again (the analysis is reused), after the curve
+        units.append(Model(mesh, material="pet", thickness=thickness).info["numeric_seconds"])
+    unit = float(np.median(units))
+    print(f"bottle {info['vertices']} vertices, {info['dofs']} dofs; model factorization {unit:.3f} s "
+          f"(median of {', '.join(f'{u:.3f}' for u in units)} s; assembly {info['assembly_seconds']:.3f} s); "
+          f"load average {os.getloadavg()[0]:.2f}")
     print(f"pinch curve at vertex {x}: {len(curve.force)} points to {curve.force[-1]:.3g} N, "
-          f"{curve.factorizations} LDL^T factorizations, {curve.cutbacks} cut-backs, "
+          f"{curve.factorizations} factorizations of the tangent, {curve.cutbacks} cut-backs, "
           f"{seconds:.2f} s = {seconds / unit:.1f} model factorizations (target <= 30)")
     print(f"  critical: {curve.critical} at {curve.critical_force} N; half tangent at "
           f"{curve.half_stiffness_force} N")

@@ -356,6 +356,10 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
       r.notes.push_back(format("the tangent is singular at load %.6g; stopped there", last.load));
       break;
     }
+    if (o.stop_after_critical && r.critical != CriticalKind::none && r.points.size() >= r.critical_index + 3) {
+      r.notes.push_back(format("stopped after the first critical point, at load %.6g", last.load));
+      break;
+    }
     double grow = std::clamp(std::sqrt(double(o.desired_iterations) / std::max(last.iterations, 1)), 0.5, 2.0);
     const double load_step = std::abs(last.load - r.points[r.points.size() - 2].load);
     if (arc_control && o.target_load_step > 0 && last.iterations <= o.desired_iterations && load_step > 0)

@@ -48,6 +48,9 @@ struct PathOptions {
   // symmetric part, which restores Newton's quadratic convergence under moments (modified
   // Newton's other iterations solve with the factor alone); 0 = the symmetric part alone.
   int unsymmetric_iterations = 20;
+  // Stop two points after the first critical point (enough to locate it) instead of following
+  // the path beyond it.
+  bool stop_after_critical = false;
   // Stop when the measure (below) exceeds this.
   double max_measure = std::numeric_limits<double>::infinity();
   // A scalar of the state recorded at every point and compared with max_measure (optional).

@@ -108,6 +108,7 @@ PinchCurve pinch_curve(const Model& model, int32_t vertex, const PinchCurveOptio
   po.full_newton = false;
   po.measure = [vertex](const ShellState& s) { return s.displacement[vertex].norm(); };
   if (o.max_deflection > 0) po.max_measure = o.max_deflection;
+  po.stop_after_critical = o.stop_after_critical;
   if (o.follower) po.follower_load = [&](const ShellState& s) { return load_at(&s); };
   if (progress) po.progress = progress;
   const PathResult path = follow_path(shell, load_at(nullptr), po);

@@ -18,6 +18,7 @@ struct PinchCurveOptions {
   int steps = 20;          // the first step is force_max / steps; steps adapt
   bool follower = false;   // forces turn with the surface (along the rotated normals)
   double max_deflection = 0;  // > 0: stop once |u_x| exceeds this (m)
+  bool stop_after_critical = false;  // end the curve two points after its first critical point
   int threads = 0;
 };
 

@@ -61,6 +61,9 @@ GraspSetPtr nonlinear_force_window(const GraspSet& set, const fem::Model& model,
     pc.steps = o.steps;
     pc.threads = o.threads;
     pc.max_deflection = 1.05 * o.delta_max;
+    // Under a rising grip force the wall snaps at the first limit point: the window ends there
+    // at the latest, and the path beyond it (often more snaps) is not needed.
+    pc.stop_after_critical = true;
     auto curve = std::make_shared<fem::PinchCurve>(fem::pinch_curve(model, g.vertex[0], pc, [&](double f) {
       if (progress) progress((static_cast<double>(i) + f) / static_cast<double>(count));
     }));

@@ -1,6 +1,7 @@
 // The higher-order force window (issue 14): the first grasps of a ranked set get the nonlinear
 // pinch curve of their contact pair (fem/pinch_curve.hpp), whose force at delta_max and first
-// limit point bound the grip force from above, and optionally S_d at F_G.
+// limit point bound the grip force from above, and optionally S_d at F_G. Each curve ends two
+// points after its first critical point: under a rising grip force the wall snaps there.
 #pragma once
 #include <cstdint>
 #include <functional>
