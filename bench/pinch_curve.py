@@ -3,7 +3,8 @@ the top-10 nonlinear force window (rank_point_contacts with the model) on the ~1
 thinwall.shapes.bottle, in units of the model's own factorization: wall time divided by the
 numeric Cholesky of build_model, timed in the same run (the median of three builds, before and
 after the curve, as the shared machine's load varies; all three and the load average are
-printed). Issue 14 target for the curve: at most 30. Run from the checkout:
+printed). Issue 14 target for the curve: at most 30. The flops of the tangent's pattern (the
+stiffness's without the model's pinch pairs) are printed beside the model's. Run from the checkout:
 
     THINWALL_LIBRARY=build/lib/libthinwall.so .venv/bin/python bench/pinch_curve.py [--vertices 12000] [--no-window]
 """
@@ -42,9 +43,13 @@ def main():
     for _ in range(2):  # the same factorization again (the analysis is reused), after the curve
         units.append(Model(mesh, material="pet", thickness=thickness).info["numeric_seconds"])
     unit = float(np.median(units))
+    # The tangent has the stiffness's pattern without the model's pinch pairs: its flops
+    # (CHOLMOD's count from tw_model_time_reference) against the model's.
+    plain = model.time_reference()
     print(f"bottle {info['vertices']} vertices, {info['dofs']} dofs; model factorization {unit:.3f} s "
-          f"(median of {', '.join(f'{u:.3f}' for u in units)} s; assembly {info['assembly_seconds']:.3f} s); "
-          f"load average {os.getloadavg()[0]:.2f}")
+          f"(median of {', '.join(f'{u:.3f}' for u in units)} s; {info['factor_flops']:.3g} flops; assembly "
+          f"{info['assembly_seconds']:.3f} s); the tangent's pattern (no pinch pairs) {plain['flops']:.3g} "
+          f"flops; load average {os.getloadavg()[0]:.2f}")
     print(f"pinch curve at vertex {x}: {len(curve.force)} points to {curve.force[-1]:.3g} N, "
           f"{curve.factorizations} factorizations of the tangent, {curve.cutbacks} cut-backs, "
           f"{seconds:.2f} s = {seconds / unit:.1f} model factorizations (target <= 30)")

@@ -170,20 +170,24 @@ Vector18 corotational_response(const CorotationalTriangle& element, const std::a
     lever.block<3, 3>(6 * a, 0) = -spin(local.col(a));
     lever.block<3, 3>(6 * a + 3, 0).setIdentity();
   }
-  Matrix18 projector = Matrix18::Identity() - lever * g;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) projector.block<3, 3>(6 * a, 6 * b) -= Matrix3::Identity() / 3;
-
   std::array<Matrix3, 3> h;  // H = diag(I, H_0, I, H_1, I, H_2)
   Vector18 f_hat = f_local;
   for (int a = 0; a < 3; ++a) {
     h[a] = inverse_jacobian(theta[a]);
     f_hat.segment<3>(6 * a + 3) = h[a].transpose() * f_local.segment<3>(6 * a + 3);
   }
-  const Vector18 f_projected = projector.transpose() * f_hat;
+  // P^T f_hat without forming P = I - S G - (the mean of the corner translations): f_hat less
+  // G^T S^T f_hat, less the mean corner force from each corner's force.
+  Vector18 f_projected = f_hat - g.transpose() * (lever.transpose() * f_hat);
+  const Vector3 mean_force = (f_hat.segment<3>(0) + f_hat.segment<3>(6) + f_hat.segment<3>(12)) / 3;
+  for (int a = 0; a < 3; ++a) f_projected.segment<3>(6 * a) -= mean_force;
   Vector18 force;
   for (int k = 0; k < 6; ++k) force.segment<3>(3 * k) = frame.transpose() * f_projected.segment<3>(3 * k);
   if (!tangent) return force;
+
+  Matrix18 projector = Matrix18::Identity() - lever * g;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) projector.block<3, 3>(6 * a, 6 * b) -= Matrix3::Identity() / 3;
 
   // H P: P with the rotational rows of each corner turned by its H_a (H is I elsewhere).
   Matrix18 hp = projector;
