@@ -2,21 +2,34 @@
 // the order of the room's struct, which follows the C struct's.
 #include "capi/translate.hpp"
 
+#include "capi/wall_options.hpp"
+
 #include <algorithm>
+#include <sstream>
 #include <string>
 
 namespace tw::capi {
 
-// The rooms' enumerations carry the C ABI's values.
-static_assert(kPinchNormal == TW_PINCH_NORMAL && kPinchHorizontal == TW_PINCH_HORIZONTAL && kPinchAuto == TW_PINCH_AUTO);
-static_assert(kAntipodeNone == TW_ANTIPODE_NONE && kAntipodeNormal == TW_ANTIPODE_NORMAL &&
-              kAntipodeHorizontal == TW_ANTIPODE_HORIZONTAL);
-static_assert(fem::kFixtureBase == TW_FIXTURE_BASE && fem::kFixtureFree == TW_FIXTURE_FREE);
-static_assert(fem::kMapPaired == TW_MAP_PAIRED && fem::kMapSingle == TW_MAP_SINGLE && fem::kMapClamped == TW_MAP_CLAMPED &&
-              fem::kMapInner == TW_MAP_INNER && fem::kMapSolid == TW_MAP_SOLID);
-static_assert(fem::kMapAuto == TW_MAP_AUTO && fem::kMapSelectedInversion == TW_MAP_SELECTED_INVERSION &&
-              fem::kMapBlockedSolves == TW_MAP_BLOCKED_SOLVES);
-static_assert(score::kNeighbourhoodPatch == TW_NEIGHBOURHOOD_PATCH && score::kNeighbourhoodBall == TW_NEIGHBOURHOOD_BALL);
+// The rooms' enumerations carry the C ABI's values (compared as integers: the two sides are
+// distinct enumeration types, and comparing them directly is -Wenum-compare).
+template <class Room, class C>
+constexpr bool same_value(Room room, C c) {
+  return static_cast<long long>(room) == static_cast<long long>(c);
+}
+static_assert(same_value(kPinchNormal, TW_PINCH_NORMAL) && same_value(kPinchHorizontal, TW_PINCH_HORIZONTAL) &&
+              same_value(kPinchAuto, TW_PINCH_AUTO));
+static_assert(same_value(kAntipodeNone, TW_ANTIPODE_NONE) && same_value(kAntipodeNormal, TW_ANTIPODE_NORMAL) &&
+              same_value(kAntipodeHorizontal, TW_ANTIPODE_HORIZONTAL));
+static_assert(same_value(fem::kFixtureBase, TW_FIXTURE_BASE) && same_value(fem::kFixtureFree, TW_FIXTURE_FREE));
+static_assert(same_value(fem::kSurfaceAuto, TW_SURFACE_AUTO) && same_value(fem::kSurfaceAsIs, TW_SURFACE_AS_IS) &&
+              same_value(fem::kSurfaceMidsurface, TW_SURFACE_MIDSURFACE));
+static_assert(same_value(fem::kMapPaired, TW_MAP_PAIRED) && same_value(fem::kMapSingle, TW_MAP_SINGLE) &&
+              same_value(fem::kMapClamped, TW_MAP_CLAMPED) && same_value(fem::kMapInner, TW_MAP_INNER) &&
+              same_value(fem::kMapSolid, TW_MAP_SOLID));
+static_assert(same_value(fem::kMapAuto, TW_MAP_AUTO) && same_value(fem::kMapSelectedInversion, TW_MAP_SELECTED_INVERSION) &&
+              same_value(fem::kMapBlockedSolves, TW_MAP_BLOCKED_SOLVES));
+static_assert(same_value(score::kNeighbourhoodPatch, TW_NEIGHBOURHOOD_PATCH) &&
+              same_value(score::kNeighbourhoodBall, TW_NEIGHBOURHOOD_BALL));
 
 namespace {
 
@@ -47,6 +60,17 @@ fem::ModelOptions translate(const tw_model_options& o) {
           o.fixture, {o.up[0], o.up[1], o.up[2]}, o.base_tolerance, translate(o.antipodes), o.threads};
 }
 
+fem::SurfaceSettings translate_surface(const tw_model_options& o, const char* function) {
+  if (o.surface != TW_SURFACE_AUTO && o.surface != TW_SURFACE_AS_IS && o.surface != TW_SURFACE_MIDSURFACE)
+    throw Error(Status::invalid_argument, std::string(function) + ": options.surface = " + std::to_string(o.surface) +
+                                             " is not TW_SURFACE_AUTO (0), TW_SURFACE_AS_IS (1) or TW_SURFACE_MIDSURFACE (2)");
+  fem::SurfaceSettings out;
+  out.surface = o.surface;
+  out.measured_thickness = o.measured_thickness != 0;
+  translate_walls(o.walls, function, "options.walls", out.walls, out.midsurface);
+  return out;
+}
+
 fem::StiffnessOptions translate(const tw_stiffness_options& o) { return {o.force, o.method, o.block_size, o.threads}; }
 
 score::ScoreOptions translate(const tw_score_options& o) {
@@ -62,6 +86,29 @@ grasp::PlanOptions translate(const tw_plan_options& o) {
   return {translate(o.rank), o.approaches, o.pregrasp_margin, o.approach_distance, o.approach_step,
           o.contact_clearance, o.seed, o.contact ? o.contact : "", o.contact_config ? o.contact_config : "",
           o.max_pairs, o.threads, o.ground};
+}
+
+gripper::GripperOptions translate(const tw_gripper_options& o) {
+  gripper::GripperOptions out;
+  if (o.config_path) out.config_path = o.config_path;
+  if (o.package_path) {  // colon-separated folders
+    std::stringstream list(o.package_path);
+    std::string item;
+    while (std::getline(list, item, ':'))
+      if (!item.empty()) out.load.package_path.push_back(item);
+  }
+  if (!o.ignore_self_collision) out.load.ignore_suffixes.clear();
+  return out;
+}
+
+fem::PinchCurveOptions translate(const tw_pinch_curve_options& o) {
+  return {o.partner, o.force_max, o.steps, o.follower != 0, o.max_deflection, o.threads};
+}
+
+grasp::NonlinearWindowOptions translate(const tw_nonlinear_window_options& o) {
+  const score::ScoreOptions scores = translate(o.scores);
+  return {o.top, o.order == 2, o.steps, o.threads, scores.delta_max,
+          [scores](double deformation) { return score::deformation_score(deformation, scores); }};
 }
 
 tw_mesh_report to_c(const MeshReport& r) {
