@@ -320,6 +320,15 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     PathPoint next;
     tracer.forget_changes();
     bool converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
+    // An arc that ends past final_load (its predictor fell short of it) is redone landing on it.
+    if (converged && radius > 0 && next.load > o.final_load * (1 + 1e-12)) {
+      if (tracer.changed() && !tracer.factor_at(from.state)) break;
+      radius = 0;
+      step_load = o.final_load - from.load;
+      predicted = step_load * response;
+      tracer.forget_changes();
+      converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
+    }
     // The corrector may settle on the arc's intersection behind the start, which retraces the
     // path: refused like a failed step (the displacement keeps its direction through a limit point).
     if (converged && radius > 0 && history.previous.size() && tracer.dot(increment, history.previous) < 0) converged = false;
