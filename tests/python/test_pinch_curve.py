@@ -117,7 +117,7 @@ def test_validation_bottle_mid_body_stiffens_before_delta_max_and_matches_calcul
     delta_max (at delta_max at least 1.3x its minimum: the section ovalises and the membrane takes
     the load), and the curve matches the CalculiX figures within 5 %. The bottle is the built-in
     one at the CalculiX diameter (radius 40 mm), resolution 32 (measured: 3.60 mm at 5 N, delta_max
-    at 6.83 N; at resolution 48: 3.69 mm, 6.55 N)."""
+    at 6.84 N; at resolution 48: 3.69 mm, 6.55 N)."""
     mesh, thickness = shapes.bottle(radius=0.04, resolution=32)
     model = Model(mesh, thickness=thickness)
     curve = model.pinch_curve(_mid_vertex(model, 0.07), force_max=10.0, steps=20,
