@@ -133,6 +133,22 @@ TEST(OptionDefaults, WallOptionsMatchTheRoom) {
   EXPECT_EQ(mid.remesh_iterations, room_mid.remesh_iterations);
 }
 
+// Every field of tw_pinch_curve_options lands in its own room field (the room has one more,
+// stop_after_critical, which the ABI leaves false).
+TEST(OptionDefaults, PinchCurveValuesLandInTheirFields) {
+  tw_pinch_curve_options c;
+  tw_pinch_curve_options_default(&c);
+  c.partner = 7, c.force_max = 3.5, c.steps = 11, c.follower = 1, c.max_deflection = 2e-3, c.threads = 3;
+  const tw::fem::PinchCurveOptions room = tw::capi::translate(c);
+  EXPECT_EQ(room.partner, 7);
+  EXPECT_EQ(room.force_max, 3.5);
+  EXPECT_EQ(room.steps, 11);
+  EXPECT_TRUE(room.follower);
+  EXPECT_EQ(room.max_deflection, 2e-3);
+  EXPECT_FALSE(room.stop_after_critical);
+  EXPECT_EQ(room.threads, 3);
+}
+
 // The model options' surface part: the surface choice, the wall settings and the thickness source.
 TEST(OptionDefaults, SurfaceSettingsMatchTheRoom) {
   tw_model_options c;

@@ -102,7 +102,14 @@ gripper::GripperOptions translate(const tw_gripper_options& o) {
 }
 
 fem::PinchCurveOptions translate(const tw_pinch_curve_options& o) {
-  return {o.partner, o.force_max, o.steps, o.follower != 0, o.max_deflection, o.threads};
+  fem::PinchCurveOptions out;  // stop_after_critical is the nonlinear window's, not the ABI's
+  out.partner = o.partner;
+  out.force_max = o.force_max;
+  out.steps = o.steps;
+  out.follower = o.follower != 0;
+  out.max_deflection = o.max_deflection;
+  out.threads = o.threads;
+  return out;
 }
 
 grasp::NonlinearWindowOptions translate(const tw_nonlinear_window_options& o) {
