@@ -227,13 +227,17 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face) {
-  if (element.geometry->getNodeType() == fcl::GEOM_BOX) {
-    const BoxNearest nearest = object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed);
-    if (on_element) *on_element = nearest.on_box;
-    if (on_object) *on_object = nearest.on_object;
-    if (object_face) *object_face = nearest.face;
-    return nearest.distance;
-  }
+  if (element.geometry->getNodeType() != fcl::GEOM_BOX)
+    return fcl_element_distance(element, object, placed, on_element, on_object, object_face);
+  const BoxNearest nearest = object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed);
+  if (on_element) *on_element = nearest.on_box;
+  if (on_object) *on_object = nearest.on_object;
+  if (object_face) *object_face = nearest.face;
+  return nearest.distance;
+}
+
+double fcl_element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                            Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face) {
   fcl::DistanceRequestd request(true);
   fcl::DistanceResultd result;
   fcl::distance(element.geometry.get(), to_fcl(placed), &object.bvh(), fcl::Transform3d::Identity(), request, result);
@@ -278,7 +282,7 @@ double distance(const GripperCollision& gripper, const ObjectCollision& object, 
     if (object.box().exteriorDistance(t * e.centre) - e.radius > best) continue;
     Eigen::Vector3d near_gripper, near_object;
     int face = -1;
-    const double d = element_distance(e, object, t, &near_gripper, &near_object, &face);
+    const double d = fcl_element_distance(e, object, t, &near_gripper, &near_object, &face);
     if (d < best) {
       best = std::max(0.0, d);
       if (link) *link = e.link;

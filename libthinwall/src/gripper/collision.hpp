@@ -92,12 +92,16 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
 
+// element_distance by FCL for every shape.
+double fcl_element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
+                            Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
+
 // A lower bound of element_distance from the object's distance field (no FCL query): the field's
 // bound over the element's bounding sphere, then over ever finer samples until one exceeds enough.
 double element_lower_bound(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                            double enough);
 
-// Smallest distance between the gripper and the object (0 when they collide), with the link and
+// Smallest distance between the gripper and the object (0 when they collide; FCL's distances), with the link and
 // the nearest points (object frame) and the object face holding the nearest point when asked.
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,
                 const std::vector<Pose>& link_poses, const std::vector<bool>* links = nullptr, int* link = nullptr,
