@@ -134,6 +134,8 @@ FaceGrid::FaceGrid(const Mesh& mesh) {
   }
   const Eigen::Array3d sizes = (hi - lo).array().max(1e-9);
   h_ = std::max({2 * mean_reach, std::cbrt(sizes.prod() / 2e6), 1e-6});
+  // A flat object of small faces would still ask for too many cells: widen them until it does not.
+  while (((sizes / h_).floor() + 1).prod() > 4e6) h_ *= 1.26;
   origin_ = lo;
   n_ = (sizes / h_).floor().cast<int>() + 1;
   auto cell_of = [&](const Eigen::Vector3d& p) {
