@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "fem/path_following.hpp"
+#include "sparse_fixtures.hpp"
 #include "shell_benchmarks.hpp"
 
 namespace {
@@ -267,3 +268,35 @@ TEST(NonlinearValidation, CantileverFollowerTipForce16x1TipWithin2PercentOfLengt
 }
 
 }  // namespace
+
+TEST(NonlinearValidation, RoofTangentPastItsLimitPointHasTheInertiaOfItsEigenvaluesAndOfCholmodLdlt_validation) {
+  // The supernodal LDL^T's negative pivots on real shell tangents (an 8x8 hinged roof past its
+  // upper limit point) equal the count of negative eigenvalues (dense) and CHOLMOD's simplicial.
+  int32_t centre = 0;
+  const tw_bench::ShellProblem p = hinged_roof(8, centre);
+  PathOptions o;
+  o.control = PathControl::arc_length;
+  o.max_steps = 60;
+  o.max_measure = 22;
+  o.measure = [centre](const tw::fem::ShellState& s) { return -s.displacement[centre].z(); };
+  const Solved s = follow(p, o);
+  int compared = 0;
+  for (const auto& point : s.path.points) {
+    if (point.negative_pivots <= 0) continue;
+    tw::fem::LowerCsc tangent;
+    s.shell->evaluate(point.state, &tangent);
+    tw::fem::SparseCholesky ldlt(tangent, tw::fem::SparseCholesky::AnalysisOnly{});
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(tangent.n, tangent.n);
+    for (int32_t j = 0; j < tangent.n; ++j)
+      for (int64_t k = tangent.colptr[j]; k < tangent.colptr[j + 1]; ++k)
+        dense(tangent.rowind[k], j) = dense(j, tangent.rowind[k]) = tangent.values[k];
+    const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dense).eigenvalues();
+    const int negative = static_cast<int>((eig.array() < 0).count());
+    EXPECT_EQ(ldlt.refactor_indefinite(tangent, 2), negative) << "at load " << point.load;
+    EXPECT_EQ(tw_test::cholmod_simplicial_negative_pivots(tangent), negative) << "at load " << point.load;
+    EXPECT_EQ(point.negative_pivots, negative) << "at load " << point.load;
+    ++compared;
+  }
+  std::printf("  %d tangents past the limit point compared\n", compared);
+  EXPECT_GT(compared, 0) << "the path must pass the roof's limit point";
+}

@@ -2,7 +2,8 @@
 // (cholesky_analysis.cpp: CHOLMOD's supernodal analysis with METIS ordering), our tree-parallel
 // numeric factorization in CHOLMOD's layout, repeatable with new values on the same analysis
 // (cholesky_numeric.cpp), multi-right-hand-side solves (cholesky_solve.cpp) and selected inversion
-// on the factor (cholesky_selinv.cpp).
+// on the factor (cholesky_selinv.cpp). On the same analysis and by the same tree-parallel code, a
+// supernodal LDL^T of a symmetric indefinite matrix with its inertia (cholesky_ldlt.cpp).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -46,6 +47,10 @@ class SparseCholesky {
   // Throws NotPositiveDefinite (TW_ERR_SINGULAR) naming the failing equation.
   SparseCholesky(const LowerCsc& a, const std::vector<std::pair<int32_t, int32_t>>& extra_pattern,
                  int threads);
+  // Analyzes a's pattern like the constructor above but factors nothing: refactor or
+  // refactor_indefinite must succeed before a solve.
+  struct AnalysisOnly {};
+  SparseCholesky(const LowerCsc& a, AnalysisOnly);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -56,6 +61,15 @@ class SparseCholesky {
   // refactor, solves and inverse_entries throw until a refactor succeeds. Not to be called while
   // another thread solves with this factor.
   void refactor(const LowerCsc& a, int threads);
+
+  // Factors new values of a symmetric, possibly indefinite matrix on the analysed pattern (same
+  // check as refactor) as P A P^T = M D M^T: the supernodes of the analysis, each diagonal block
+  // factored by LAPACK's dsytrf_rk (bounded Bunch-Kaufman pivoting inside the block, D with 1x1
+  // and 2x2 blocks). Returns the number of negative eigenvalues of D, which is A's (Sylvester),
+  // or -1 when A is singular to this factorization (a zero pivot of D or a non-finite one; then
+  // solves throw until a factorization succeeds). Negative pivots are never an error. Solves then
+  // use this factor; inverse_entries needs a Cholesky (refactor).
+  int32_t refactor_indefinite(const LowerCsc& a, int threads);
 
   int32_t size() const;
   int64_t factor_nonzeros() const;

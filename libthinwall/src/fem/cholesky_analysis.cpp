@@ -261,6 +261,10 @@ SparseCholesky::SparseCholesky(const LowerCsc& a, const std::vector<std::pair<in
   impl_->factor_values(a, threads);
 }
 
+SparseCholesky::SparseCholesky(const LowerCsc& a, AnalysisOnly) : impl_(std::make_unique<Impl>()) {
+  impl_->analyse(a, {});
+}
+
 SparseCholesky::~SparseCholesky() = default;
 
 int32_t SparseCholesky::size() const { return impl_->n; }

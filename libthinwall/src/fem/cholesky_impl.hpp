@@ -19,6 +19,8 @@ void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const 
              size_t uplo_len, size_t diag_len);
 void dlauum_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, size_t uplo_len);
+void dsytrf_rk_(const char* uplo, const int* n, double* a, const int* lda, double* e, int* ipiv, double* work,
+                const int* lwork, int* info, size_t uplo_len);
 }
 
 namespace tw::fem {
@@ -72,6 +74,8 @@ struct FactorBuffers {
   std::vector<double> update, inverse;
   std::vector<UpdateRun> runs;
   std::vector<int64_t> pos, ends;
+  std::vector<double> scaled, subdiagonal, work;  // LDL^T: W = L_RJ D, D's subdiagonal, dsytrf_rk's work
+  std::vector<int> pivots;                        // LDL^T: dsytrf_rk's interchanges
 };
 
 // The supernodal elimination tree, postordered (a parent after its children; the subtree of sn
@@ -84,6 +88,11 @@ struct SupernodeTree {
   std::vector<int64_t> top;          // descending: each after its parent
   std::vector<int64_t> subtrees;     // roots, largest subtree first
 };
+
+// below = below L^-T for the r x nc block `below` (leading dimension ldb) and the lower
+// triangular nc x nc L (leading dimension ldd; unit: its diagonal taken as 1). inverse is scratch.
+void solve_below(double* below, int64_t r, int64_t ldb, const double* diag, int64_t ldd, int64_t nc, bool unit,
+                 std::vector<double>& inverse);
 
 // Throws std::bad_alloc or TW_ERR_INTERNAL for a failed CHOLMOD call.
 [[noreturn]] void throw_cholmod(const cholmod_common& c, const char* what);
@@ -137,6 +146,12 @@ struct SparseCholesky::Impl {
   std::vector<int64_t> pattern_colptr;  // the pattern of A the analysis was made for (refactor
   std::vector<int32_t> pattern_rowind;  // checks new values come on the same one)
   bool factored = false;                // false until a factorization succeeded
+  bool indefinite = false;              // the factor is refactor_indefinite's LDL^T, not LL^T
+  // LDL^T only: position k1 + i of a supernode (first column k1) holds, after the in-block
+  // pivoting, its column k1 + block_order[k1 + i]; d_subdiagonal[k] is D(k + 1, k) where a 2x2
+  // block of D starts at k, else 0 (D's diagonal is the diagonal of L's blocks, L unit inside).
+  std::vector<int32_t> block_order;
+  std::vector<double> d_subdiagonal;
   mutable std::mutex pool_mutex;
   mutable std::vector<std::unique_ptr<cholesky_detail::SolveWorkspace>> pool;
 
@@ -160,6 +175,8 @@ struct SparseCholesky::Impl {
   }
   // Symbolic analysis of a's pattern plus extra (METIS order, supernodes), L allocated.
   void analyse(const LowerCsc& a, const std::vector<std::pair<int32_t, int32_t>>& extra);
+  // Checks a (check_lower) and that it has the analysed pattern (else TW_ERR_INVALID_ARGUMENT).
+  void check_pattern(const LowerCsc& a) const;
   // Numeric factorization of a (the analysed pattern) with the pivot check; sets factored.
   void factor_values(const LowerCsc& a, int threads);
   // Offset of entry (i, j) of the inverse (original numbering) in the layout of L, -1 if absent.
@@ -176,10 +193,24 @@ struct SparseCholesky::Impl {
   // Numeric factorization of a (original numbering) into factor->x, CHOLMOD's supernodal LL^T
   // layout: independent subtrees on threads, the top of the tree with multithreaded BLAS.
   void factorize(const LowerCsc& a, int threads);
-  // Factors supernode sn (its block of L holds A plus every descendant's update) and subtracts
-  // its update L_R L_R^T from its ancestors' blocks; locks[anc] guards a shared ancestor.
+  // Factors supernode sn (its block of L holds A plus every descendant's update; LL^T, or LDL^T
+  // when `indefinite`) and subtracts its update from its ancestors' blocks; locks[anc] guards a
+  // shared ancestor.
   void factor_supernode(int64_t sn, cholesky_detail::FactorBuffers& buf, std::vector<std::mutex>* locks,
                         const std::vector<char>& shared);
+  // Subtracts the update L_RJ R^T of supernode sn (L_RJ: its rows below the diagonal block; R:
+  // r x nc, leading dimension ldr, R == L_RJ for the Cholesky, W = L_RJ D for the LDL^T) from
+  // its ancestors' blocks, lower half only.
+  void subtract_update(int64_t sn, const double* right, int64_t ldr, cholesky_detail::FactorBuffers& buf,
+                       std::vector<std::mutex>* locks, const std::vector<char>& shared);
+  // LDL^T step of supernode sn (cholesky_ldlt.cpp): dsytrf_rk on the diagonal block (throws
+  // NotPositiveDefinite on a zero pivot), the in-block order, L_RJ = A_RJ P L_JJ^-T D^-1 in place
+  // and W = L_RJ D in buf.scaled.
+  void ldlt_supernode(int64_t sn, cholesky_detail::FactorBuffers& buf);
+  // Negative eigenvalues of D after an LDL^T, or -1 when a pivot block is singular or not finite.
+  int32_t ldlt_inertia() const;
+  // x = A^-1 b with the LDL^T, one column: forward by supernodes, D^-1, backward (one thread).
+  void ldlt_solve(const double* b, double* x) const;
   // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
   // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.
   void check_pivots(const LowerCsc& a) const;

@@ -50,6 +50,7 @@ void SparseCholesky::Impl::check_pivots(const LowerCsc& a) const {
 
 void SparseCholesky::Impl::factor_values(const LowerCsc& a, int threads) {
   factored = false;
+  indefinite = false;
   const auto start = Clock::now();
   factorize(a, resolve_threads(threads));
   numeric_seconds = seconds_since(start);
@@ -57,14 +58,17 @@ void SparseCholesky::Impl::factor_values(const LowerCsc& a, int threads) {
   factored = true;
 }
 
-void SparseCholesky::refactor(const LowerCsc& a, int threads) {
-  Impl& m = *impl_;
+void SparseCholesky::Impl::check_pattern(const LowerCsc& a) const {
   cholesky_detail::check_lower(a);
-  if (a.n != m.n || a.colptr != m.pattern_colptr || a.rowind != m.pattern_rowind)
+  if (a.n != n || a.colptr != pattern_colptr || a.rowind != pattern_rowind)
     throw Error(Status::invalid_argument, "SparseCholesky::refactor: the matrix does not have the analysed pattern (" +
-                                             std::to_string(m.n) + " equations, " +
-                                             std::to_string(m.pattern_rowind.size()) + " stored entries)");
-  m.factor_values(a, threads);
+                                             std::to_string(n) + " equations, " +
+                                             std::to_string(pattern_rowind.size()) + " stored entries)");
+}
+
+void SparseCholesky::refactor(const LowerCsc& a, int threads) {
+  impl_->check_pattern(a);
+  impl_->factor_values(a, threads);
 }
 
 void SparseCholesky::Impl::factorize(const LowerCsc& a, int threads) {
@@ -138,11 +142,41 @@ void SparseCholesky::Impl::factorize(const LowerCsc& a, int threads) {
   factor->minor = factor->n;
 }
 
+namespace cholesky_detail {
+
+void solve_below(double* below, int64_t r, int64_t ldb, const double* diag, int64_t ldd, int64_t nc, bool unit,
+                 std::vector<double>& inverse) {
+  const int inc = static_cast<int>(nc), ir = static_cast<int>(r), ld = static_cast<int>(ldb);
+  const CBLAS_DIAG kind = unit ? CblasUnit : CblasNonUnit;
+  // Below wide blocks as a product with the inverse W = L^-1: OpenBLAS's trmm runs 2-3x faster
+  // than its trsm at these shapes (measured at 2000 x 64 and 2000 x 256), and W costs a sixth of
+  // the product or less.
+  if (r >= 2 * nc) {
+    inverse.resize(nc * nc);
+    double* w = inverse.data();
+    for (int64_t c = 0; c < nc; ++c) std::memcpy(w + c * nc + c, diag + c * ldd + c, sizeof(double) * (nc - c));
+    int info = 0;
+    dtrtri_("L", unit ? "U" : "N", &inc, w, &inc, &info, 1, 1);
+    if (info != 0) throw Error(Status::internal, "factorization: singular diagonal block after a nonzero pivot");
+    cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasTrans, kind, ir, inc, 1.0, w, inc, below, ld);
+  } else {
+    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, kind, ir, inc, 1.0, diag, static_cast<int>(ldd),
+                below, ld);
+  }
+}
+
+}  // namespace cholesky_detail
+
 void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std::vector<std::mutex>* locks,
                                             const std::vector<char>& shared) {
   const int64_t k1 = super()[sn], k2 = super()[sn + 1];
   const int64_t nc = k2 - k1, nr = pi()[sn + 1] - pi()[sn], r = nr - nc;
   double* l = static_cast<double*>(factor->x) + px()[sn];
+  if (indefinite) {
+    ldlt_supernode(sn, buf);
+    if (r > 0) subtract_update(sn, buf.scaled.data(), r, buf, locks, shared);
+    return;
+  }
   const int inc = static_cast<int>(nc), ldl = static_cast<int>(nr);
   int info = 0;
   dpotrf_("L", &inc, l, &ldl, &info, 1);
@@ -154,28 +188,20 @@ void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std:
                                             std::to_string(n) + " in elimination order) is not positive");
   }
   if (r == 0) return;
-  // L_RJ = A_RJ L_JJ^-T. Below wide blocks as a product with the inverse W = L_JJ^-1: OpenBLAS's
-  // trmm runs 2-3x faster than its trsm at these shapes (measured at 2000 x 64 and 2000 x 256),
-  // and W costs a sixth of the product or less.
-  double* below = l + nc;
-  if (r >= 2 * nc) {
-    buf.inverse.resize(nc * nc);
-    double* w = buf.inverse.data();
-    for (int64_t c = 0; c < nc; ++c) std::memcpy(w + c * nc + c, l + c * nr + c, sizeof(double) * (nc - c));
-    dtrtri_("L", "N", &inc, w, &inc, &info, 1, 1);
-    if (info != 0) throw Error(Status::internal, "factorization: singular diagonal block after a positive pivot");
-    cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, w,
-                inc, below, ldl);
-  } else {
-    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, static_cast<int>(r), inc, 1.0, l,
-                ldl, below, ldl);
-  }
+  cholesky_detail::solve_below(l + nc, r, nr, l, nr, nc, false, buf.inverse);  // L_RJ = A_RJ L_JJ^-T
+  subtract_update(sn, l + nc, nr, buf, locks, shared);
+}
 
-  // The update L_R L_R^T goes to the ancestors by runs of rows (a run: the rows that are one
-  // ancestor's columns; a column of the update lands in that ancestor's block). First the place
-  // of every row in each run's ancestor, then the update in panels of columns across the runs
-  // (syrk on the panel's square, gemm below: large products even where runs are short), each
-  // subtracted at once.
+void SparseCholesky::Impl::subtract_update(int64_t sn, const double* right, int64_t ldr, FactorBuffers& buf,
+                                           std::vector<std::mutex>* locks, const std::vector<char>& shared) {
+  const int64_t nc = super()[sn + 1] - super()[sn], nr = pi()[sn + 1] - pi()[sn], r = nr - nc;
+  const double* below = static_cast<const double*>(factor->x) + px()[sn] + nc;
+  const int inc = static_cast<int>(nc), ldl = static_cast<int>(nr);
+  // The update goes to the ancestors by runs of rows (a run: the rows that are one ancestor's
+  // columns; a column of the update lands in that ancestor's block). First the place of every row
+  // in each run's ancestor, then the update in panels of columns across the runs (the Cholesky:
+  // syrk on the panel's square, gemm below; the LDL^T: one gemm, its square in full; large
+  // products even where runs are short), each subtracted at once.
   const int64_t* rows = s() + pi()[sn] + nc;
   buf.runs.clear();
   buf.pos.clear();
@@ -194,11 +220,16 @@ void SparseCholesky::Impl::factor_supernode(int64_t sn, FactorBuffers& buf, std:
     const int64_t w = std::min(kPanel, r - c0), h = r - c0;
     buf.update.resize(w * h);
     double* u = buf.update.data();
-    cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, static_cast<int>(w), inc, 1.0, below + c0, ldl, 0.0, u,
-                static_cast<int>(h));
-    if (h > w)
-      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h - w), static_cast<int>(w), inc, 1.0,
-                  below + c0 + w, ldl, below + c0, ldl, 0.0, u + w, static_cast<int>(h));
+    if (right == below) {
+      cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, static_cast<int>(w), inc, 1.0, below + c0, ldl, 0.0, u,
+                  static_cast<int>(h));
+      if (h > w)
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h - w), static_cast<int>(w), inc, 1.0,
+                    below + c0 + w, ldl, below + c0, ldl, 0.0, u + w, static_cast<int>(h));
+    } else {
+      cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, static_cast<int>(h), static_cast<int>(w), inc, 1.0,
+                  below + c0, ldl, right + c0, static_cast<int>(ldr), 0.0, u, static_cast<int>(h));
+    }
     for (int64_t c = c0; c < c0 + w;) {
       while (buf.runs[run].end <= c) ++run;
       const UpdateRun& k = buf.runs[run];

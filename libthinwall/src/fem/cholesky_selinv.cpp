@@ -172,6 +172,7 @@ std::vector<double> SparseCholesky::inverse_entries(const std::vector<std::pair<
                                                     int threads, const FractionProgress& progress) const {
   const Impl& m = *impl_;
   m.require_factor("inverse_entries");
+  if (m.indefinite) throw Error(Status::internal, "SparseCholesky::inverse_entries: the factor is an LDL^T, not a Cholesky");
   // Each entry as (supernode, offset in that supernode's block), grouped by supernode.
   std::vector<int64_t> offset(entries.size()), owner(entries.size()), start(m.nsuper() + 1, 0);
   for (size_t e = 0; e < entries.size(); ++e) {

@@ -1,5 +1,6 @@
-// Solves with SparseCholesky's factor (CHOLMOD's supernodal solve): multi-right-hand-side,
-// thread-safe through a pool of per-call CHOLMOD workspaces.
+// Solves with SparseCholesky's factor: the Cholesky by CHOLMOD's supernodal solve,
+// multi-right-hand-side, thread-safe through a pool of per-call CHOLMOD workspaces; the LDL^T by
+// our supernodal solve column by column (cholesky_ldlt.cpp).
 #include "fem/cholesky_impl.hpp"
 
 #include <cstring>
@@ -11,6 +12,10 @@ void SparseCholesky::solve(const double* b, int32_t k, double* x) const {
   if (k <= 0) return;
   const Impl& m = *impl_;
   m.require_factor("solve");
+  if (m.indefinite) {
+    for (int32_t j = 0; j < k; ++j) m.ldlt_solve(b + static_cast<int64_t>(j) * m.n, x + static_cast<int64_t>(j) * m.n);
+    return;
+  }
   std::unique_ptr<cholesky_detail::SolveWorkspace> ws;
   {
     std::lock_guard<std::mutex> lock(m.pool_mutex);
