@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -84,5 +85,22 @@ int main(int argc, char** argv) {
   for (double rise_mm : {2.0, 10.0, 30.0, 60.0})
     print_row("pairs rising less than " + std::to_string(static_cast<int>(rise_mm)) + " mm",
               pair_pattern(*model, false, false, up, rise_mm * 1e-3));
+  // The lever of leaving the long pairs out of the pattern and computing their blocks of K^-1 by
+  // sparse solves along the elimination tree: what those solves cost against the fill they save.
+  const Pattern all = pair_pattern(*model, false, false, up);
+  const tw::fem::SparseCholesky now(k, all, 0);
+  const double now_flops = now.factor_flops() + now.inversion_flops();
+  std::printf("\n| pairs in the pattern, the others by path solves | factor + inversion flops | path solve flops | "
+              "total against now (%.3g) |\n|---|---:|---:|---:|\n", now_flops);
+  for (double rise_mm : {10.0, 30.0}) {
+    const Pattern kept = pair_pattern(*model, false, false, up, rise_mm * 1e-3);
+    Pattern left_out;
+    std::set_difference(all.begin(), all.end(), kept.begin(), kept.end(), std::back_inserter(left_out));
+    const tw::fem::SparseCholesky factor(k, kept, 0);
+    const double in_pattern = factor.factor_flops() + factor.inversion_flops();
+    const double paths = factor.path_solve_flops(left_out);
+    std::printf("| rising less than %d mm (%zu entries left out) | %.3g | %.3g | %.2f |\n", static_cast<int>(rise_mm),
+                left_out.size(), in_pattern, paths, (in_pattern + paths) / now_flops);
+  }
   return 0;
 }

@@ -380,3 +380,22 @@ TEST(Cholesky, ProgressIsReportedAndCancellationPropagates) {
                                  [](double) { throw tw::Error(tw::Status::cancelled, "cancelled"); }),
                tw::Error);
 }
+
+TEST(Cholesky, PathSolveFlopsCountEachSolveAlongItsTreePath) {
+  // Two decoupled dense 4x4 blocks: two one-supernode trees (4 columns, no rows below), so a
+  // path costs the triangle, 16 flops. (1, 0) and (2, 0) share one forward solve of e_0 and
+  // one target supernode: 16 + 16; (5, 0) crosses to the other tree: 16 + 16 more; (5, 1)
+  // another column: 32 more.
+  Eigen::SparseMatrix<double> a(8, 8);
+  std::vector<Eigen::Triplet<double>> t;
+  for (int block = 0; block < 2; ++block)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) t.emplace_back(4 * block + i, 4 * block + j, i == j ? 8.0 : 1.0);
+  a.setFromTriplets(t.begin(), t.end());
+  const SparseCholesky f(lower_of(a), {}, 1);
+  EXPECT_DOUBLE_EQ(f.path_solve_flops({{1, 0}, {2, 0}}), 32.0);
+  EXPECT_DOUBLE_EQ(f.path_solve_flops({{1, 0}, {2, 0}, {5, 0}}), 64.0);
+  EXPECT_DOUBLE_EQ(f.path_solve_flops({{1, 0}, {2, 0}, {5, 0}, {5, 1}}), 96.0);
+  EXPECT_DOUBLE_EQ(f.path_solve_flops({}), 0.0);
+  EXPECT_THROW(f.path_solve_flops({{8, 0}}), tw::Error);
+}

@@ -62,6 +62,11 @@ class SparseCholesky {
   // Flops of the numeric factorization and of the selected inversion, from the supernodes.
   double factor_flops() const;
   double inversion_flops() const;
+  // Flops of computing entries (i, j) of A^-1 outside the pattern by sparse solves instead: one
+  // forward solve of e_j to the root of the elimination tree and one backward solve pruned to
+  // i's supernode per distinct (j, supernode of i), each supernode on those paths costing its
+  // triangle and the product with its rows below (a measure for bench/pair_pattern_flops).
+  double path_solve_flops(const std::vector<std::pair<int32_t, int32_t>>& entries) const;
   double symbolic_seconds() const;
   // True when the symbolic analysis and ordering came from a live factorization of the same
   // pattern (kept for reuse while any factorization of the pattern lives; nothing else is shared).

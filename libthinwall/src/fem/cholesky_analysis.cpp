@@ -280,6 +280,32 @@ double SparseCholesky::factor_flops() const { return impl_->split_tree(1, choles
 double SparseCholesky::inversion_flops() const {
   return impl_->split_tree(1, cholesky_detail::inversion_step_flops).total;
 }
+double SparseCholesky::path_solve_flops(const std::vector<std::pair<int32_t, int32_t>>& entries) const {
+  const Impl& m = *impl_;
+  const cholesky_detail::SupernodeTree tree = m.split_tree(1, cholesky_detail::factor_step_flops);
+  auto supernode = [&](int32_t i) {
+    if (i < 0 || i >= m.n) throw Error(Status::invalid_argument, "path_solve_flops: equation out of range");
+    return m.super_of[m.inverse_perm[i]];
+  };
+  auto path_flops = [&](int64_t sn) {
+    double f = 0;
+    for (; sn >= 0; sn = tree.parent[sn]) {
+      const double nc = static_cast<double>(m.super()[sn + 1] - m.super()[sn]);
+      const double r = static_cast<double>(m.pi()[sn + 1] - m.pi()[sn]) - nc;
+      f += nc * nc + 2 * nc * r;
+    }
+    return f;
+  };
+  std::vector<std::pair<int32_t, int64_t>> solves;  // (column j, supernode of i)
+  solves.reserve(entries.size());
+  for (const auto& [i, j] : entries) solves.emplace_back(j, supernode(i));
+  std::sort(solves.begin(), solves.end());
+  solves.erase(std::unique(solves.begin(), solves.end()), solves.end());
+  double total = 0;
+  for (const auto& [j, target] : solves) total += path_flops(supernode(j)) + path_flops(target);
+  return total;
+}
+
 double SparseCholesky::symbolic_seconds() const { return impl_->symbolic_seconds; }
 bool SparseCholesky::reused_analysis() const { return impl_->reused_analysis; }
 double SparseCholesky::numeric_seconds() const { return impl_->numeric_seconds; }
