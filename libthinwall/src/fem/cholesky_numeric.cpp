@@ -5,7 +5,8 @@
 // lock per top supernode guards the blocks several of them update), then the top of the tree runs
 // in order with multithreaded BLAS. CHOLMOD's own numeric factorization gained 1.15x from the
 // second core here (its parallelism is only inside BLAS calls): 9.3 s against 6.0-7.0 s for this
-// one on a 50k-vertex bottle. refactor() runs it again with new values on the same analysis.
+// one on a 50k-vertex bottle. refactor() runs it again with new values on the same analysis;
+// refactor_indefinite() runs the same loop with the LDL^T step of cholesky_ldlt.cpp.
 #include "fem/cholesky_impl.hpp"
 
 #include <cblas.h>

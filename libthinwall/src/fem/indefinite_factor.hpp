@@ -1,11 +1,13 @@
 // The factor of a symmetric, possibly indefinite matrix (a tangent along a path) with its
 // inertia: the number of negative pivots, which counts the negative eigenvalues (Sylvester).
-// While the matrix is positive definite (0 negative pivots) the factor is the supernodal Cholesky
-// of fem/cholesky.hpp, whose symbolic analysis is made once and reused for every matrix of the
-// pattern; where that Cholesky fails (not positive definite) it is CHOLMOD's simplicial LDL^T,
-// analysed the first time it is needed, which gives the count. After an indefinite matrix the
-// next one goes to the LDL^T first (back to the Cholesky once the count is 0 again), so a path
-// past a limit point does not pay a failed Cholesky on every tangent.
+// One symbolic analysis for the pattern (fem/cholesky.hpp, made on the first matrix) serves two
+// numeric factorizations: while the matrix is positive definite (0 negative pivots) the
+// supernodal Cholesky; where that Cholesky fails (not positive definite, or a pivot below 1e-12
+// of its diagonal entry) the supernodal LDL^T on the same supernodes (SparseCholesky::
+// refactor_indefinite: Bunch-Kaufman pivoting inside each diagonal block), which gives the count
+// and costs about 1.2 Choleskys. After an indefinite matrix the next one goes to the LDL^T first
+// (back to the Cholesky once the count is 0 again), so a path past a limit point does not pay a
+// failed Cholesky on every tangent. Solves are supernodal with either factor.
 #pragma once
 #include <cstdint>
 #include <memory>
