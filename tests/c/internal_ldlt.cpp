@@ -120,6 +120,7 @@ TEST(Ldlt, SingularMatrixIsRefusedWithoutThrowingAndTheFactorRecovers) {
   EXPECT_THROW(f.solve(b.data(), 1, x.data()), tw::Error);
   EXPECT_EQ(f.refactor_indefinite(lower, 2), 20);
   f.solve(b.data(), 1, x.data());
+  EXPECT_THROW(f.inverse_entries({{0, 0}}, 1), tw::Error) << "selected inversion needs a Cholesky";
 
   IndefiniteFactor factor(2);
   EXPECT_FALSE(factor.factorize(singular));
