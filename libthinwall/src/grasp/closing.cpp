@@ -108,7 +108,8 @@ StepLimits step_limits(std::vector<StepElement>& elements, const gripper::Object
     }
     Eigen::Vector3d on_element, on_object;
     int face = -1;
-    const double d = gripper::element_distance(*e.element, object, e.placed, &on_element, &on_object, &face);
+    const double d = gripper::element_distance(*e.element, object, e.placed, &on_element, &on_object, &face, *e.face);
+    *e.face = face;
     if (d <= 0) {
       out.overlap = true;
       return out;
@@ -157,12 +158,15 @@ double close_finger(const gripper::Hand& hand, const gripper::GripperCollision& 
   };
   bool speculative = true;  // Newton steps near contact, until one overshoots
   std::vector<StepElement> placed;
+  std::vector<int> faces(moving.size(), -1);  // per moving element: its nearest face when last measured
   for (int step = 0; step < options.max_steps && !moving.empty(); ++step) {
     drives[f] = t;
     const auto poses = model.link_poses(hand.joint_values(spread, drives));
     placed.clear();
-    for (const auto& m : moving)
-      if (m.speed > 0) placed.push_back({m.element, root * poses[m.element->link] * m.element->origin, m.speed, 0});
+    for (size_t i = 0; i < moving.size(); ++i) {
+      const Moving& m = moving[i];
+      if (m.speed > 0) placed.push_back({m.element, root * poses[m.element->link] * m.element->origin, m.speed, 0, &faces[i]});
+    }
     const MotionFn motion = [&](const StepElement& e, const Eigen::Vector3d& point) {
       return motion_of(t, poses, e.element->link, point, 1e-4);
     };

@@ -59,13 +59,15 @@ double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::
 double near_advance(double gap, double rate, double speed, const ClosingOptions& options);
 
 // A moving collision element placed for one step: its pose (object frame), speed bound (how far
-// any of its points moves per unit of the step's parameter) and, set by step_limits, the lower
-// bound of its bounding sphere's distance to the object's box.
+// any of its points moves per unit of the step's parameter), set by step_limits the lower bound
+// of its bounding sphere's distance to the object's box, and the object face nearest it when last
+// measured (the caller keeps it across steps: a hint that speeds up the next exact distance).
 struct StepElement {
   const gripper::CollisionElement* element;
   Pose placed;
   double speed;
   double lower;
+  int* face;
 };
 
 // A point's motion per unit of the step's parameter (an empty function: certified steps only).

@@ -117,12 +117,16 @@ double first_touch(const Context& c, const Eigen::Matrix3d& rotation, const std:
   bool speculative = true;  // Newton steps near contact (closing.hpp), until one overshoots
   const MotionFn motion = [&](const StepElement&, const Eigen::Vector3d&) { return Eigen::Vector3d(-direction); };
   std::vector<StepElement> placed;
+  std::vector<int> faces(c.collision.elements.size(), -1);  // per element: its nearest face when last measured
   for (int step = 0; step < 200 && s > -c.radius; ++step) {
     Pose root = Pose::Identity();
     root.linear() = rotation;
     root.translation() = c.centre + s * direction - rotation * c.hand.palm_centre;
     placed.clear();
-    for (const auto& e : c.collision.elements) placed.push_back({&e, root * links[e.link] * e.origin, 1.0, 0});
+    for (size_t i = 0; i < c.collision.elements.size(); ++i) {
+      const auto& e = c.collision.elements[i];
+      placed.push_back({&e, root * links[e.link] * e.origin, 1.0, 0, &faces[i]});
+    }
     const StepLimits limits = step_limits(placed, c.object, c.o.closing, speculative ? motion : MotionFn());
     if (limits.overlap) {  // a Newton step overshot: halve back towards the last free distance
       speculative = false;

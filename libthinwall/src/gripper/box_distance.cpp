@@ -14,22 +14,18 @@
 namespace tw::gripper {
 namespace {
 
-// False when one of the 13 axes (box faces, triangle normal, box edges x triangle edges) separates.
-bool overlaps(const Eigen::Vector3d& half, const Eigen::Vector3d v[3]) {
-  for (int i = 0; i < 3; ++i)
-    if (std::min({v[0][i], v[1][i], v[2][i]}) > half[i] || std::max({v[0][i], v[1][i], v[2][i]}) < -half[i]) return false;
-  auto separates = [&](const Eigen::Vector3d& axis) {
-    const double p0 = axis.dot(v[0]), p1 = axis.dot(v[1]), p2 = axis.dot(v[2]);
-    const double radius = half.dot(axis.cwiseAbs());
-    return std::min({p0, p1, p2}) > radius || std::max({p0, p1, p2}) < -radius;
-  };
-  if (separates((v[1] - v[0]).cross(v[2] - v[0]))) return false;
+// True when one of the 9 edge axes (box edges x triangle edges) of the separating-axis test separates.
+bool separated_by_edge_axes(const Eigen::Vector3d& half, const Eigen::Vector3d v[3]) {
   for (int e = 0; e < 3; ++e) {
     const Eigen::Vector3d edge = v[(e + 1) % 3] - v[e];
-    for (int i = 0; i < 3; ++i)
-      if (separates(Eigen::Vector3d::Unit(i).cross(edge))) return false;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d axis = Eigen::Vector3d::Unit(i).cross(edge);
+      const double p0 = axis.dot(v[0]), p1 = axis.dot(v[1]), p2 = axis.dot(v[2]);
+      const double radius = half.dot(axis.cwiseAbs());
+      if (std::min({p0, p1, p2}) > radius || std::max({p0, p1, p2}) < -radius) return true;
+    }
   }
-  return true;
+  return false;
 }
 
 // Nearest points of the segments p1 q1 and p2 q2 (Ericson 5.1.9).
@@ -73,28 +69,37 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
                                  const Eigen::Vector3d& c, double beyond) {
   const Eigen::Vector3d v[3] = {a, b, c};
   BoxNearest out;
-  // Lower bounds: the triangle's own box against the box, and its plane against the box.
-  const Eigen::Vector3d gap = (a.cwiseMin(b).cwiseMin(c) - half).cwiseMax(-half - a.cwiseMax(b).cwiseMax(c)).cwiseMax(0.0);
+  // Lower bounds: the triangle's own box against the box, and its plane against the box; either
+  // positive separates them (the 4 face axes of the separating-axis test).
+  const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const Eigen::Vector3d gap = (lo - half).cwiseMax(-half - hi).cwiseMax(0.0);
   const Eigen::Vector3d normal = (b - a).cross(c - a);
   const double length = normal.norm();
   const double plane = length > 0 ? (std::fabs(normal.dot(a)) - half.dot(normal.cwiseAbs())) / length : 0.0;
   out.distance = std::max(gap.norm(), plane);
   if (out.distance >= beyond) return out;
-  if (overlaps(half, v)) {
+  if (out.distance <= 0 && !separated_by_edge_axes(half, v)) {
     out.distance = 0;
     out.on_object = closest_point_on_triangle(Eigen::Vector3d::Zero(), a, b, c);
     out.on_box = out.on_object.cwiseMax(-half).cwiseMin(half);
     return out;
   }
+  // Disjoint: the least over the feature pairs, each skipped when the gap between its boxes
+  // cannot beat the best so far (or reach below `beyond`).
   double best = INFINITY;  // squared
+  const double limit = beyond * beyond;
   auto consider = [&](const Eigen::Vector3d& on_box, const Eigen::Vector3d& on_object) {
     const double d = (on_box - on_object).squaredNorm();
     if (d < best) best = d, out.on_box = on_box, out.on_object = on_object;
   };
+  auto hopeless = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& low,
+                      const Eigen::Vector3d& high) {
+    return (low - to).cwiseMax(from - high).cwiseMax(0.0).squaredNorm() >= std::min(best, limit);
+  };
   for (const auto& p : v) consider(p.cwiseMax(-half).cwiseMin(half), p);
   for (int k = 0; k < 8; ++k) {
     const Eigen::Vector3d corner(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z());
-    consider(corner, closest_point_on_triangle(corner, a, b, c));
+    if (!hopeless(corner, corner, lo, hi)) consider(corner, closest_point_on_triangle(corner, a, b, c));
   }
   for (int i = 0; i < 3; ++i) {  // the 4 box edges along axis i
     const int j = (i + 1) % 3, k = (i + 2) % 3;
@@ -105,8 +110,12 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
       from[k] = s & 2 ? half[k] : -half[k];
       Eigen::Vector3d to = from;
       to[i] = half[i];
+      if (hopeless(from, to, lo, hi)) continue;
       for (int e = 0; e < 3; ++e) {
-        const auto nearest = nearest_on_segments(from, to, v[e], v[(e + 1) % 3]);
+        const Eigen::Vector3d& p = v[e];
+        const Eigen::Vector3d& q = v[(e + 1) % 3];
+        if (hopeless(from, to, p.cwiseMin(q), p.cwiseMax(q))) continue;
+        const auto nearest = nearest_on_segments(from, to, p, q);
         consider(nearest.first, nearest.second);
       }
     }
@@ -150,23 +159,35 @@ FaceGrid::FaceGrid(const Mesh& mesh) {
   corner_.resize(3 * size_t(count));
   centroid_.resize(size_t(count));
   reach_.resize(size_t(count));
+  slot_of_face_.resize(size_t(count));
   for (Eigen::Index t = 0; t < count; ++t) {
     const int32_t slot = next[cell_of(centroids[t])]++;
     face_[slot] = static_cast<int32_t>(t);
     for (int k = 0; k < 3; ++k) corner_[3 * size_t(slot) + k] = vertices.row(faces(t, k)).transpose();
     centroid_[slot] = centroids[t];
     reach_[slot] = reaches[t];
+    slot_of_face_[size_t(t)] = slot;
   }
 }
 
-BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed) const {
+BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint) const {
   const Eigen::Matrix3d to_box = placed.linear().transpose();
   const Eigen::Vector3d centre = placed.translation();
-  const double radius = half.norm();
+  const Eigen::Array3d extent = (placed.linear().cwiseAbs() * half).array();  // the box's own box, mesh frame
   BoxNearest best;
-  std::vector<std::pair<double, int32_t>> candidates;  // (lower bound, slot)
-  for (double covered = h_;;) {  // every face nearer than `covered` to the box is in the range
-    const double reach = (radius + max_reach_ + covered) * (1 + 1e-12);
+  auto measure = [&](int32_t slot) {
+    const Eigen::Vector3d* corner = &corner_[3 * size_t(slot)];
+    const BoxNearest here = box_triangle_distance(half, to_box * (corner[0] - centre), to_box * (corner[1] - centre),
+                                                  to_box * (corner[2] - centre), best.distance);
+    if (here.distance < best.distance) best = here, best.face = face_[slot];
+  };
+  const int32_t seed = hint >= 0 && size_t(hint) < slot_of_face_.size() ? slot_of_face_[size_t(hint)] : -1;
+  if (seed >= 0) measure(seed);
+  thread_local std::vector<std::pair<double, int32_t>> candidates;  // (lower bound, slot)
+  // Every face nearer than `covered` to the box is in the range: its centroid lies within
+  // covered + its reach of the box's own box.
+  for (double covered = std::isfinite(best.distance) ? best.distance : h_; best.distance > 0;) {
+    const Eigen::Array3d reach = extent + (max_reach_ + covered) * (1 + 1e-12);
     const Eigen::Array3d lo = (centre.array() - reach - origin_.array()) / h_, hi = (centre.array() + reach - origin_.array()) / h_;
     const Eigen::Array3i from = lo.floor().cast<int>().max(0), to = hi.floor().cast<int>().min(n_ - 1);
     const bool everything = (lo < 0).all() && (hi >= n_.cast<double>()).all();
@@ -174,19 +195,26 @@ BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isom
     for (int k = from.z(); k <= to.z(); ++k)
       for (int j = from.y(); j <= to.y(); ++j) {
         const size_t row = (size_t(k) * n_.y() + j) * n_.x();
-        for (int32_t slot = cell_start_[row + from.x()]; from.x() <= to.x() && slot < cell_start_[row + to.x() + 1]; ++slot)
-          candidates.push_back({point_box_distance(half, to_box * (centroid_[slot] - centre)) - reach_[slot], slot});
+        for (int32_t slot = cell_start_[row + from.x()]; from.x() <= to.x() && slot < cell_start_[row + to.x() + 1]; ++slot) {
+          const double bound = point_box_distance(half, to_box * (centroid_[slot] - centre)) - reach_[slot];
+          if (bound < best.distance && slot != seed) candidates.push_back({bound, slot});
+        }
       }
+    // Without a seed, the face of the least bound first: its distance prunes the rest before sorting.
+    if (!std::isfinite(best.distance) && !candidates.empty()) {
+      auto first = std::min_element(candidates.begin(), candidates.end());
+      measure(first->second);
+      *first = candidates.back();
+      candidates.pop_back();
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [&](const std::pair<double, int32_t>& c) { return c.first >= best.distance; }),
+                       candidates.end());
+    }
     std::sort(candidates.begin(), candidates.end());
     for (const auto& [bound, slot] : candidates) {
-      if (bound >= best.distance) break;
-      const Eigen::Vector3d* corner = &corner_[3 * size_t(slot)];
-      BoxNearest here = box_triangle_distance(half, to_box * (corner[0] - centre), to_box * (corner[1] - centre),
-                                              to_box * (corner[2] - centre), best.distance);
-      if (here.distance < best.distance) best = here, best.face = face_[slot];
-      if (best.distance == 0) break;
+      if (bound >= best.distance || best.distance == 0) break;
+      measure(slot);
     }
-    // A face nearer than `covered` has its centroid within radius + covered + its reach.
     if (best.distance <= covered || everything) break;
     covered = std::isfinite(best.distance) ? best.distance : 2 * covered;
   }

@@ -21,8 +21,8 @@ struct BoxNearest {
 };
 
 // Exact distance between the box |x_i| <= half_i and the triangle (a, b, c), all in the box frame;
-// the nearest points in the box frame. A distance at or beyond `beyond` may be only a lower bound
-// (the triangle's box or plane clear of the box by that much), without nearest points.
+// the nearest points in the box frame. A distance at or beyond `beyond` only says the distance is
+// at least that much (not exact, its nearest points meaningless).
 BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                  const Eigen::Vector3d& c, double beyond = INFINITY);
 
@@ -31,8 +31,10 @@ class FaceGrid {
  public:
   explicit FaceGrid(const Mesh& mesh);
   // Exact distance between the mesh and the box of half extents `half` centred at the origin of
-  // the frame `placed` (box frame to mesh frame); nearest points in the mesh frame.
-  BoxNearest box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed) const;
+  // the frame `placed` (box frame to mesh frame); nearest points in the mesh frame. A hint face
+  // (say the nearest one of a previous query nearby) is measured first and bounds the search; the
+  // distance does not depend on it.
+  BoxNearest box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint = -1) const;
 
  private:
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
@@ -44,6 +46,7 @@ class FaceGrid {
   std::vector<Eigen::Vector3d> corner_;  // per slot: its three corners
   std::vector<Eigen::Vector3d> centroid_;
   std::vector<double> reach_;  // per slot: its centroid-to-corner distance
+  std::vector<int32_t> slot_of_face_;
 };
 
 }  // namespace tw::gripper

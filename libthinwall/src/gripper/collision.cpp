@@ -226,10 +226,11 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 }
 
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
-                        Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face) {
+                        Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face, int hint) {
   if (element.geometry->getNodeType() != fcl::GEOM_BOX)
     return fcl_element_distance(element, object, placed, on_element, on_object, object_face);
-  const BoxNearest nearest = object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed);
+  const BoxNearest nearest =
+      object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed, hint);
   if (on_element) *on_element = nearest.on_box;
   if (on_object) *on_object = nearest.on_object;
   if (object_face) *object_face = nearest.face;
