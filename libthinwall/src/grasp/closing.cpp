@@ -93,31 +93,47 @@ StepLimits step_limits(std::vector<StepElement>& elements, const gripper::Object
                        const ClosingOptions& options, const MotionFn& motion) {
   StepLimits out;
   const double near = near_field(options), margin = 0.5 * options.tolerance;
-  for (auto& e : elements)
-    e.lower = object.box().exteriorDistance(e.placed * e.element->centre) - e.element->radius;
-  std::sort(elements.begin(), elements.end(),
-            [](const StepElement& a, const StepElement& b) { return a.lower / a.speed < b.lower / b.speed; });
-  for (const auto& e : elements) {
-    // Neither able to limit the advance nor to touch: nor is any later one (sorted).
-    if ((e.lower - margin) / e.speed >= out.advance && e.lower >= options.tolerance) break;
-    const double bound = gripper::element_lower_bound(*e.element, object, e.placed, near);
-    if ((bound - margin) / e.speed >= out.advance && bound >= options.tolerance) continue;
-    if (bound > near) {  // clear of the surface: step on the bound, no FCL query
-      out.advance = std::min(out.advance, (bound - margin) / e.speed);
-      continue;
-    }
+  // Neither able to limit the advance nor to touch (the advance only shrinks: nor later).
+  auto idle = [&](const StepElement& e, double bound) {
+    return (bound - margin) / e.speed >= out.advance && bound >= options.tolerance;
+  };
+  // The exact distance within the near field: false on an overlap.
+  auto measure = [&](const StepElement& e) {
     Eigen::Vector3d on_element, on_object;
     int face = -1;
     const double d = gripper::element_distance(*e.element, object, e.placed, &on_element, &on_object, &face, *e.face);
     *e.face = face;
-    if (d <= 0) {
-      out.overlap = true;
-      return out;
-    }
+    if (d <= 0) return false;
     const double rate = motion ? closing_rate(d, on_element, on_object, motion(e, on_element)) : -1.0;
     out.advance = std::min(out.advance, near_advance(d, rate, e.speed, options));
     if (d < out.gap) out.gap = d, out.link = e.element->link, out.face = face, out.on_element = on_element, out.on_object = on_object;
+    return true;
+  };
+  for (auto& e : elements)
+    e.lower = object.box().exteriorDistance(e.placed * e.element->centre) - e.element->radius;
+  std::sort(elements.begin(), elements.end(),
+            [](const StepElement& a, const StepElement& b) { return a.lower / a.speed < b.lower / b.speed; });
+  // Elements not boxes cost an FCL query: measured last, when the others' advance may spare them.
+  thread_local std::vector<std::pair<const StepElement*, double>> later;
+  later.clear();
+  for (const auto& e : elements) {
+    if (idle(e, e.lower)) break;  // sorted: nor can any later one
+    const double bound = gripper::element_lower_bound(*e.element, object, e.placed, near);
+    if (idle(e, bound)) continue;
+    if (bound > near) {  // clear of the surface: step on the bound, no exact distance
+      out.advance = std::min(out.advance, (bound - margin) / e.speed);
+    } else if (e.element->geometry->getNodeType() != fcl::GEOM_BOX) {
+      later.push_back({&e, bound});
+    } else if (!measure(e)) {
+      out.overlap = true;
+      return out;
+    }
   }
+  for (const auto& [e, bound] : later)
+    if (!idle(*e, bound) && !measure(*e)) {
+      out.overlap = true;
+      return out;
+    }
   return out;
 }
 
