@@ -134,3 +134,106 @@ TEST(InternalBoxDistance, BoxTriangleAtKnownGaps) {
   const Eigen::Vector3d p(0.015, 0.025, -0.1), q(0.015, 0.025, 0.1), r(0.5, 0.5, 0);
   EXPECT_NEAR(tw::gripper::box_triangle_distance(half, p, q, r).distance, std::hypot(0.005, 0.005), 1e-15);
 }
+
+namespace {
+
+// The exact distance of a box and a disjoint triangle by every feature pair, nothing skipped:
+// triangle corners against the box, box corners against the triangle, box edges against triangle edges.
+double every_feature_pair(const Eigen::Vector3d& half, const Eigen::Vector3d v[3]) {
+  double best = INFINITY;
+  auto box_point = [&](const Eigen::Vector3d& p) { return (p.cwiseAbs() - half).cwiseMax(0.0).norm(); };
+  for (int k = 0; k < 3; ++k) best = std::min(best, box_point(v[k]));
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.emplace_back(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z());
+  for (const auto& c : corners) best = std::min(best, tw::gripper::point_triangle_distance(c, v[0], v[1], v[2]));
+  // Segment-segment distance by a fine search on one parameter, exact on the other (convex in both).
+  auto segments = [](const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r, const Eigen::Vector3d& s) {
+    auto at = [&](double t) {
+      const Eigen::Vector3d x = p + t * (q - p), d = s - r;
+      const double u = std::clamp((x - r).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      return (x - r - u * d).norm();
+    };
+    double lo = 0, hi = 1;  // golden-section search of the convex at(t)
+    for (int i = 0; i < 200; ++i) {
+      const double m1 = lo + (hi - lo) * 0.381966, m2 = hi - (hi - lo) * 0.381966;
+      if (at(m1) < at(m2)) hi = m2; else lo = m1;
+    }
+    return std::min({at(0), at(1), at(0.5 * (lo + hi))});
+  };
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      if (__builtin_popcount(a ^ b) != 1) continue;  // a box edge joins corners differing in one axis
+      for (int e = 0; e < 3; ++e) best = std::min(best, segments(corners[a], corners[b], v[e], v[(e + 1) % 3]));
+    }
+  return best;
+}
+
+}  // namespace
+
+// The box-triangle distance with its pruning (separating axes before the feature pairs, pairs
+// skipped by their boxes' gap) against every feature pair measured (1e-12 m) and against a dense
+// sampling of the triangle (never nearer than ours by more than 1e-15 m): 20000 random boxes and
+// triangles, clear and overlapping; a `beyond` below the distance yields at least `beyond`.
+TEST(InternalBoxDistance, BoxTriangleMatchesEveryFeaturePairAndADenseSampling) {
+  std::mt19937 random(21);
+  std::uniform_real_distribution<double> u(-1, 1), side(0.001, 0.02), size(0.001, 0.05);
+  int clear = 0, overlapping = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d half(side(random), side(random), side(random));
+    const Eigen::Vector3d at = 1.5 * half.norm() * Eigen::Vector3d(u(random), u(random), u(random));
+    const double s = size(random);
+    const Eigen::Vector3d v[3] = {at + s * Eigen::Vector3d(u(random), u(random), u(random)),
+                                  at + s * Eigen::Vector3d(u(random), u(random), u(random)),
+                                  at + s * Eigen::Vector3d(u(random), u(random), u(random))};
+    const auto ours = tw::gripper::box_triangle_distance(half, v[0], v[1], v[2]);
+    double dense = INFINITY;
+    for (int i = 0; i <= 60; ++i)
+      for (int j = 0; i + j <= 60; ++j) {
+        const Eigen::Vector3d p = v[0] + (i / 60.0) * (v[1] - v[0]) + (j / 60.0) * (v[2] - v[0]);
+        dense = std::min(dense, (p.cwiseAbs() - half).cwiseMax(0.0).norm());
+      }
+    EXPECT_LE(ours.distance, dense + 1e-15) << k;
+    if (ours.distance == 0) {
+      ++overlapping;
+      continue;
+    }
+    ++clear;
+    EXPECT_NEAR(ours.distance, every_feature_pair(half, v), 1e-12) << k;
+    EXPECT_NEAR((ours.on_box - ours.on_object).norm(), ours.distance, 1e-12) << k;
+    const auto pruned = tw::gripper::box_triangle_distance(half, v[0], v[1], v[2], 0.5 * ours.distance);
+    EXPECT_GE(pruned.distance, 0.5 * ours.distance) << k;
+    EXPECT_EQ(tw::gripper::box_triangle_distance(half, v[0], v[1], v[2], 2 * ours.distance).distance, ours.distance) << k;
+  }
+  std::printf("clear %d, overlapping %d\n", clear, overlapping);
+  EXPECT_GT(clear, 5000);
+  EXPECT_GT(overlapping, 1000);
+}
+
+// The grid search seeded with a hint face (the nearest one, a random one, a far one, none, an
+// invalid index) returns the same distance as without (1e-15 m), and the same face when the
+// nearest is unique: 3000 random boxes about a built-in capped cylinder.
+TEST(InternalBoxDistance, SeededGridSearchReturnsTheSameDistance) {
+  const auto mesh = tw::capped_cylinder(0.04, 0.12, 48, 12, "<capped cylinder>");
+  tw::gripper::ObjectCollision object(mesh);
+  std::mt19937 random(22);
+  std::uniform_real_distribution<double> u(-1, 1), side(0.002, 0.015);
+  const Eigen::Vector3d centre = object.box().center(), extent = object.box().sizes();
+  const int faces = static_cast<int>(mesh->faces.rows());
+  int clear = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d half(side(random), side(random), side(random));
+    tw::gripper::Pose placed = tw::gripper::Pose::Identity();
+    placed.linear() = Eigen::Quaterniond(u(random), u(random), u(random), u(random)).normalized().toRotationMatrix();
+    placed.translation() = centre + 0.8 * extent.cwiseProduct(Eigen::Vector3d(u(random), u(random), u(random)));
+    const auto plain = object.faces().box_distance(half, placed);
+    clear += plain.distance > 0;
+    const int random_face = static_cast<int>((u(random) + 1) * 0.5 * (faces - 1));
+    for (int hint : {plain.face, random_face, 0, faces - 1, -1, faces + 7}) {
+      const auto seeded = object.faces().box_distance(half, placed, hint);
+      EXPECT_NEAR(seeded.distance, plain.distance, 1e-15) << k << " hint " << hint;
+      if (plain.distance > 0 && hint == plain.face) EXPECT_EQ(seeded.face, plain.face) << k;
+    }
+  }
+  EXPECT_GT(clear, 1000);
+}
