@@ -1,9 +1,11 @@
 // Box-triangle distance: when no separating axis exists among the 13 of the box-triangle test
 // (Akenine-Moller) they overlap; otherwise the nearest pair of two disjoint convex polytopes is
 // a vertex-face or an edge-edge pair, so the least over triangle corners vs the box, box corners
-// vs the triangle and box edges vs triangle edges is exact. The grid search measures faces in
-// order of a lower bound (centroid to box minus the face's reach) and grows its reach until every
-// face that could be nearer than the best found lies inside it.
+// vs the triangle and box edges vs triangle edges is exact; a pair whose boxes lie farther apart
+// than the best so far cannot be nearer and is skipped. The grid search measures a seed face first
+// (the caller's hint, else the face of the least lower bound: centroid to box minus the face's
+// reach), then the faces whose lower bound beats the best in order of it, and grows its reach
+// until every face that could be nearer than the best found lies inside it.
 #include "gripper/box_distance.hpp"
 
 #include <algorithm>
