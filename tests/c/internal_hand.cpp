@@ -209,6 +209,31 @@ TEST(MultiContact, ThreeContactsEqualADirectSolveUnderTheSameLoadsTo1e8) {
   }
 }
 
+// Tolerance 1e-12 relative: 50 contact sets (one inside a face each, 450 columns, so more than one
+// batched solve) through contact_compliances against each set solved alone.
+TEST(MultiContact, BatchedCompliancesEqualEachSetSolvedAloneTo1e12) {
+  const auto& c = cylinder();
+  const auto& mesh = *c.mesh;
+  std::vector<std::vector<tw::grasp::SurfacePoint>> sets;
+  for (int s = 0; s < 50; ++s) {
+    const double phi = 2 * M_PI * s / 50, z = 0.02 + 0.001 * s;
+    std::vector<tw::grasp::SurfacePoint> points = {at_vertex(mesh, wall_vertex(mesh, z, phi)),
+                                                   at_vertex(mesh, wall_vertex(mesh, z, phi + 2.0))};
+    const int face = (37 * s) % static_cast<int>(mesh.faces.rows());
+    Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 3; ++a) inside += (a == 0 ? 0.5 : 0.25) * mesh.vertices.row(mesh.faces(face, a)).transpose();
+    points.push_back(tw::grasp::surface_point(mesh, face, inside));
+    sets.push_back(points);
+  }
+  const auto batched = tw::grasp::contact_compliances(*c.model, sets);
+  ASSERT_EQ(batched.size(), sets.size());
+  for (size_t s = 0; s < sets.size(); ++s) {
+    const Eigen::MatrixXd alone = tw::grasp::contact_compliance(*c.model, sets[s]);
+    ASSERT_GT(alone.norm(), 0);
+    EXPECT_LE((batched[s] - alone).norm(), 1e-12 * alone.norm()) << "set " << s;
+  }
+}
+
 // Three equal loads at 120 degrees at height z on a wall of radius r there: each contact's
 // deflection against an independent solve (tolerance 1e-8 relative), and against the sum of three
 // separate pinches (each contact with its antipode, the two-finger view), which must differ by

@@ -437,24 +437,39 @@ void coupling(const Model& model, const std::vector<int32_t>& ids, const std::ve
   }
 }
 
-void point_compliance(const Model& model, const std::vector<std::array<int32_t, 3>>& ids,
-                      const std::vector<std::array<double, 3>>& weights, double* block) {
-  const int32_t k = static_cast<int32_t>(ids.size()), n = model.equations(), columns = 3 * k;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, columns), x(n, columns);
-  for (int32_t p = 0; p < k; ++p)
-    for (int a = 0; a < 3; ++a) {
-      const int32_t start = model.dof_start[ids[p][a]];
-      if (start >= 0 && weights[p][a] != 0)
-        for (int axis = 0; axis < 3; ++axis) rhs(start + axis, 3 * p + axis) += weights[p][a];
+void point_compliance(const Model& model, const std::vector<PointGroup>& groups, const std::vector<double*>& blocks) {
+  const int32_t n = model.equations();
+  constexpr size_t chunk = 384;  // columns per solve: BLAS-3 wide, n x 384 doubles at most
+  Eigen::MatrixXd rhs, x;
+  for (size_t first = 0; first < groups.size();) {
+    size_t last = first, columns = 0;  // groups [first, last) in one solve, a group never split
+    while (last < groups.size() && (last == first || columns + 3 * groups[last].ids.size() <= chunk))
+      columns += 3 * groups[last++].ids.size();
+    rhs.setZero(n, static_cast<Eigen::Index>(columns));
+    x.resize(n, static_cast<Eigen::Index>(columns));
+    for (size_t group = first, offset = 0; group < last; offset += 3 * groups[group++].ids.size())
+      for (size_t p = 0; p < groups[group].ids.size(); ++p)
+        for (int a = 0; a < 3; ++a) {
+          const int32_t start = model.dof_start[groups[group].ids[p][a]];
+          const double w = groups[group].weights[p][a];
+          if (start >= 0 && w != 0)
+            for (int axis = 0; axis < 3; ++axis) rhs(start + axis, offset + 3 * p + axis) += w;
+        }
+    model.factor->solve(rhs.data(), static_cast<int32_t>(columns), x.data());
+    for (size_t group = first, offset = 0; group < last; offset += 3 * groups[group++].ids.size()) {
+      const auto& ids = groups[group].ids;
+      const Eigen::Index k = static_cast<Eigen::Index>(3 * ids.size());
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(blocks[group], k, k);
+      g.setZero();
+      for (size_t q = 0; q < ids.size(); ++q)
+        for (int b = 0; b < 3; ++b) {
+          const int32_t start = model.dof_start[ids[q][b]];
+          const double w = groups[group].weights[q][b];
+          if (start >= 0 && w != 0) g.middleRows(3 * q, 3) += w * x.block(start, offset, 3, k);
+        }
     }
-  model.factor->solve(rhs.data(), columns, x.data());
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(block, columns, columns);
-  g.setZero();
-  for (int32_t q = 0; q < k; ++q)
-    for (int b = 0; b < 3; ++b) {
-      const int32_t start = model.dof_start[ids[q][b]];
-      if (start >= 0 && weights[q][b] != 0) g.middleRows(3 * q, 3) += weights[q][b] * x.middleRows(start, 3);
-    }
+    first = last;
+  }
 }
 
 }  // namespace tw::fem

@@ -147,11 +147,18 @@ std::vector<double> solve_contacts(const Model& model, const std::vector<int32_t
 void coupling(const Model& model, const std::vector<int32_t>& ids, const std::vector<double>& directions,
               double* normal, double* block);
 
-// Translational compliance (3k x 3k, row-major) between k points, point p the weighted sum of the
-// vertices ids[p] (a force at p spread over them by the weights, its displacement interpolated):
-// one solve per point and axis. The base fixture's compliance (gc; for the free fixture use
-// coupling(), whose rigid-mode projection is per vertex pair).
-void point_compliance(const Model& model, const std::vector<std::array<int32_t, 3>>& ids,
-                      const std::vector<std::array<double, 3>>& weights, double* block);
+// k points, point p the weighted sum of the vertices ids[p] (a force at p spread over them by
+// the weights, its displacement interpolated).
+struct PointGroup {
+  std::vector<std::array<int32_t, 3>> ids;
+  std::vector<std::array<double, 3>> weights;
+};
+
+// Translational compliance (3k x 3k, row-major, into blocks[g]) between the k points of each group
+// g: one solve per point and axis, all groups' columns together in multi-right-hand-side solves of
+// at most 384 columns (BLAS-3), each group's result the same to rounding as solved alone. The
+// base fixture's compliance (gc; for the free fixture use coupling(), whose rigid-mode projection
+// is per vertex pair).
+void point_compliance(const Model& model, const std::vector<PointGroup>& groups, const std::vector<double*>& blocks);
 
 }  // namespace tw::fem

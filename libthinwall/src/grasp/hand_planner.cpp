@@ -307,14 +307,19 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   const int32_t top = o.top > 0 ? o.top : static_cast<int32_t>(scored.size());
   set.shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
   std::vector<HandGrasp> coupled;
+  std::vector<std::vector<SurfacePoint>> sets;
   for (size_t i : suppress(scored, o, set.shortlist)) {
     std::vector<SurfacePoint> points;
     for (const auto& contact : scored[i].contacts) points.push_back(contact.surface);
     if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
-    HandGrasp g = std::move(scored[i]);
-    g.deformation = deform(model, points, equal_normal_forces(points, o.scores.force));
+    coupled.push_back(std::move(scored[i]));
+    sets.push_back(std::move(points));
+  }
+  std::vector<Eigen::MatrixXd> compliances = contact_compliances(model, sets);  // one batched solve
+  for (size_t i = 0; i < coupled.size(); ++i) {
+    HandGrasp& g = coupled[i];
+    g.deformation = deform(std::move(compliances[i]), sets[i], equal_normal_forces(sets[i], o.scores.force));
     score(c, g, g.deformation.largest, true);
-    coupled.push_back(std::move(g));
     ++set.stats.coupled;
   }
   sort_by_key(coupled);

@@ -1,5 +1,5 @@
 // The base fixture: one solve per contact and axis with the force spread over the contact's
-// vertices (fem::point_compliance). The free fixture: the contacts' vertices go through
+// vertices (fem::point_compliance, several contact sets' columns in one multi-right-hand-side solve). The free fixture: the contacts' vertices go through
 // fem::coupling once (its rigid-mode projection is per vertex pair); the interpolation weights
 // then combine the vertex blocks.
 #include "grasp/multi_contact.hpp"
@@ -9,18 +9,10 @@
 
 namespace tw::grasp {
 
-Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points) {
-  if (!model.rigid) {  // one solve per contact and axis (issue 12, speed), not per vertex
-    std::vector<std::array<int32_t, 3>> ids;
-    std::vector<std::array<double, 3>> weights;
-    for (const auto& p : points) {
-      ids.push_back(p.vertices);
-      weights.push_back({p.weights[0], p.weights[1], p.weights[2]});
-    }
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> g(3 * points.size(), 3 * points.size());
-    fem::point_compliance(model, ids, weights, g.data());
-    return g;
-  }
+namespace {
+
+// The free fixture's compliance of one contact set: its vertices through fem::coupling.
+Eigen::MatrixXd free_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points) {
   std::vector<int32_t> ids;
   std::map<int32_t, int> slot;
   for (const auto& p : points)
@@ -45,6 +37,35 @@ Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<Su
   return out;
 }
 
+}  // namespace
+
+std::vector<Eigen::MatrixXd> contact_compliances(const fem::Model& model, const std::vector<std::vector<SurfacePoint>>& sets) {
+  std::vector<Eigen::MatrixXd> out;
+  if (model.rigid) {
+    for (const auto& points : sets) out.push_back(free_compliance(model, points));
+    return out;
+  }
+  // One solve per contact and axis (issue 12, speed), not per vertex; every set's columns together.
+  std::vector<fem::PointGroup> groups(sets.size());
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> blocks(sets.size());
+  std::vector<double*> pointers;
+  for (size_t s = 0; s < sets.size(); ++s) {
+    for (const auto& p : sets[s]) {
+      groups[s].ids.push_back(p.vertices);
+      groups[s].weights.push_back({p.weights[0], p.weights[1], p.weights[2]});
+    }
+    blocks[s].resize(3 * sets[s].size(), 3 * sets[s].size());
+    pointers.push_back(blocks[s].data());
+  }
+  fem::point_compliance(model, groups, pointers);
+  for (auto& block : blocks) out.emplace_back(block);
+  return out;
+}
+
+Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points) {
+  return std::move(contact_compliances(model, {points}).front());
+}
+
 bool onto_model_vertices(const fem::Model& model, std::vector<SurfacePoint>& points) {
   if (!model.transfer) return true;
   for (auto& p : points) {
@@ -59,9 +80,13 @@ bool onto_model_vertices(const fem::Model& model, std::vector<SurfacePoint>& poi
 }
 
 ContactDeformation deform(const fem::Model& model, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces) {
+  return deform(contact_compliance(model, points), points, forces);
+}
+
+ContactDeformation deform(Eigen::MatrixXd compliance, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces) {
   ContactDeformation out;
   const int k = static_cast<int>(points.size());
-  out.compliance = contact_compliance(model, points);
+  out.compliance = std::move(compliance);
   out.coupling.resize(k, k);
   for (int i = 0; i < k; ++i)
     for (int j = 0; j < k; ++j)

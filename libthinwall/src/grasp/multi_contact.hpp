@@ -19,6 +19,10 @@ bool onto_model_vertices(const fem::Model& model, std::vector<SurfacePoint>& poi
 // The 3k x 3k compliance (m/N) between the surface points.
 Eigen::MatrixXd contact_compliance(const fem::Model& model, const std::vector<SurfacePoint>& points);
 
+// The compliances of several contact sets, the base fixture's from shared multi-right-hand-side
+// solves (each the same to rounding as contact_compliance of the set alone).
+std::vector<Eigen::MatrixXd> contact_compliances(const fem::Model& model, const std::vector<std::vector<SurfacePoint>>& sets);
+
 // Forces and deformations of k contacts.
 struct ContactDeformation {
   Eigen::MatrixXd compliance;      // G, 3k x 3k
@@ -31,6 +35,9 @@ struct ContactDeformation {
 
 // Deformation of the contacts under forces (3k) through the coupling matrix.
 ContactDeformation deform(const fem::Model& model, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces);
+
+// The same from the contacts' compliance G (3k x 3k) already computed.
+ContactDeformation deform(Eigen::MatrixXd compliance, const std::vector<SurfacePoint>& points, const Eigen::VectorXd& forces);
 
 // Equal normal forces: f_i = -force n_i (each contact pushes along its inward normal).
 Eigen::VectorXd equal_normal_forces(const std::vector<SurfacePoint>& points, double force);
