@@ -5,12 +5,14 @@
 // than the best so far cannot be nearer and is skipped. The grid search measures a seed face first
 // (the caller's hint, else the face of the least lower bound: centroid to box minus the face's
 // reach), then the faces whose lower bound beats the best in order of it, and grows its reach
-// until every face that could be nearer than the best found lies inside it.
+// until every face that could be nearer than the best found lies inside it. A convex element is
+// searched the same way through its bounding box, each face then measured by GJK.
 #include "gripper/box_distance.hpp"
 
 #include <algorithm>
 #include <utility>
 
+#include "gripper/convex_distance.hpp"
 #include "gripper/distance_field.hpp"
 
 namespace tw::gripper {
@@ -173,14 +175,33 @@ FaceGrid::FaceGrid(const Mesh& mesh) {
 }
 
 BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint) const {
+  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
+    return box_triangle_distance(half, a, b, c, beyond);
+  });
+}
+
+BoxNearest FaceGrid::convex_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& half,
+                                     const Eigen::Isometry3d& placed, int hint) const {
+  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
+    // The triangle's box against the hull's box bounds the distance before GJK.
+    const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    BoxNearest out;
+    out.distance = (lo - half).cwiseMax(-half - hi).cwiseMax(0.0).norm();
+    return out.distance >= beyond ? out : hull_triangle_distance(points, a, b, c, beyond);
+  });
+}
+
+BoxNearest FaceGrid::search(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint,
+                            const std::function<BoxNearest(const Eigen::Vector3d&, const Eigen::Vector3d&,
+                                                           const Eigen::Vector3d&, double)>& measure_triangle) const {
   const Eigen::Matrix3d to_box = placed.linear().transpose();
   const Eigen::Vector3d centre = placed.translation();
   const Eigen::Array3d extent = (placed.linear().cwiseAbs() * half).array();  // the box's own box, mesh frame
   BoxNearest best;
   auto measure = [&](int32_t slot) {
     const Eigen::Vector3d* corner = &corner_[3 * size_t(slot)];
-    const BoxNearest here = box_triangle_distance(half, to_box * (corner[0] - centre), to_box * (corner[1] - centre),
-                                                  to_box * (corner[2] - centre), best.distance);
+    const BoxNearest here = measure_triangle(to_box * (corner[0] - centre), to_box * (corner[1] - centre),
+                                             to_box * (corner[2] - centre), best.distance);
     if (here.distance < best.distance) best = here, best.face = face_[slot];
   };
   const int32_t seed = hint >= 0 && size_t(hint) < slot_of_face_.size() ? slot_of_face_[size_t(hint)] : -1;

@@ -4,6 +4,7 @@
 // closing asks this instead of FCL for box elements.
 #pragma once
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -35,8 +36,17 @@ class FaceGrid {
   // (say the nearest one of a previous query nearby) is measured first and bounds the search; the
   // distance does not depend on it.
   BoxNearest box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint = -1) const;
+  // The same for the hull of `points` (box frame) inside that box (half extents `half`), each
+  // face measured by GJK (hull_triangle_distance); on_box is on the hull.
+  BoxNearest convex_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& half,
+                             const Eigen::Isometry3d& placed, int hint = -1) const;
 
  private:
+  // The seeded search of the faces near the box, each measured by measure_triangle(a, b, c,
+  // beyond) in the box frame.
+  BoxNearest search(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint,
+                    const std::function<BoxNearest(const Eigen::Vector3d&, const Eigen::Vector3d&,
+                                                   const Eigen::Vector3d&, double)>& measure_triangle) const;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double h_ = 1;
   Eigen::Array3i n_ = Eigen::Array3i::Ones();

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "base/error.hpp"
+#include "gripper/convex_distance.hpp"
 
 namespace tw::gripper {
 namespace {
@@ -84,6 +85,12 @@ GripperCollision::GripperCollision(const Model& model) {
       e.radius = 0.5 * (hi - lo).norm();
       e.surface_point = v.row(0).transpose();
       e.points = g.vertices;
+      e.half = 0.5 * (hi - lo);
+      if (g.shape == Shape::Mesh && is_convex(v, *g.faces)) {
+        auto hull = std::make_shared<std::vector<Eigen::Vector3d>>();
+        for (Eigen::Index i = 0; i < v.rows(); ++i) hull->push_back(v.row(i).transpose() - e.centre);
+        e.hull = std::move(hull);
+      }
       for (double spacing : {0.012, 0.006, 0.003}) {
         CollisionElement::Samples level;
         sample_surface(v, *g.faces, spacing, level.points, level.radius);
@@ -227,10 +234,11 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face, int hint) {
-  if (element.geometry->getNodeType() != fcl::GEOM_BOX)
-    return fcl_element_distance(element, object, placed, on_element, on_object, object_face);
+  const bool box = element.geometry->getNodeType() == fcl::GEOM_BOX;
+  if (!box && !element.hull) return fcl_element_distance(element, object, placed, on_element, on_object, object_face);
   const BoxNearest nearest =
-      object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed, hint);
+      box ? object.faces().box_distance(0.5 * static_cast<const fcl::Boxd&>(*element.geometry).side, placed, hint)
+          : object.faces().convex_distance(*element.hull, element.half, placed * Eigen::Translation3d(element.centre), hint);
   if (on_element) *on_element = nearest.on_box;
   if (on_object) *on_object = nearest.on_object;
   if (object_face) *object_face = nearest.face;

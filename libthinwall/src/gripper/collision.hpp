@@ -23,6 +23,9 @@ struct CollisionElement {
   double radius = 0;
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // a point on its surface, element frame
   std::shared_ptr<const Vertices> points;                   // its surface vertices, element frame
+  // A convex mesh element: its vertices relative to centre (else null) and its box's half extents.
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> hull;
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
   // Surface points, element frame, coarse to fine: every surface point lies within radius of one.
   struct Samples {
     std::vector<Eigen::Vector3d> points;
