@@ -83,14 +83,18 @@ DistanceField::DistanceField(const Mesh& mesh, double spacing, double padding) :
   // A touched node's exact value covers the triangles that touched it; the others are farther
   // than the band.
   const double band = kBand * h_;
-  for (size_t v = 0; v < nodes; ++v)
-    bound_[v] = std::isfinite(exact[v]) ? std::min(exact[v], band) : std::max(band, steps[v] * h_ - half_diagonal);
+  for (size_t v = 0; v < nodes; ++v) {
+    const double bound = std::isfinite(exact[v]) ? std::min(exact[v], band) : std::max(band, steps[v] * h_ - half_diagonal);
+    float rounded = static_cast<float>(bound);  // floats halve the field (cache); rounded down, still a bound
+    if (rounded > bound) rounded = std::nextafter(rounded, -INFINITY);
+    bound_[v] = rounded;
+  }
 }
 
 double DistanceField::lower_bound(const Eigen::Vector3d& p) const {
   const double outside = box_.exteriorDistance(p);
   const Eigen::Array3d q = (p - origin_).array() / h_;
-  const Eigen::Array3i node = q.round().cast<int>();
+  const Eigen::Array3i node = (q + 0.5).floor().cast<int>();  // the nearest node (any node gives a bound)
   if ((node < 0).any() || (node >= n_).any()) return outside;
   const Eigen::Vector3d at = origin_ + h_ * node.cast<double>().matrix();
   const double here = bound_[(size_t(node.z()) * n_.y() + node.y()) * n_.x() + node.x()] - (p - at).norm();

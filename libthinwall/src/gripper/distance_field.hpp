@@ -23,7 +23,7 @@ class DistanceField {
   Eigen::Vector3d origin_;
   double h_ = 0;
   Eigen::Array3i n_ = Eigen::Array3i::Zero();
-  std::vector<double> bound_;  // per node, x fastest
+  std::vector<float> bound_;  // per node, x fastest, rounded down
 };
 
 // The point of the triangle (a, b, c) nearest p (by Voronoi regions, Ericson 5.1.5).
