@@ -92,7 +92,8 @@ double lowest_point(const GripperCollision& gripper, const Pose& root, const std
 // Distance between one element placed at `placed` (object frame) and the object (<= 0 when they
 // overlap), with the nearest points and the object face holding its nearest point: exact for a
 // box by the object's face grid (0 on overlap; a hint face, the nearest of a query nearby, speeds
-// it up), by FCL for any other shape.
+// it up), for a convex mesh element (hull set) by GJK per face in the same grid search, by FCL
+// for any other shape.
 double element_distance(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                         Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face, int hint = -1);
 
