@@ -13,10 +13,16 @@ struct Vertex {
   Eigen::Vector3d on_hull = Eigen::Vector3d::Zero(), on_triangle = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();  // on_hull - on_triangle
 };
 
+// At most four vertices, on the stack (no allocation per face).
+struct Simplex {
+  Vertex vertex[4];
+  int size = 0;
+};
+
 // Nearest point of the simplex's hull to the origin; the simplex keeps only its support vertices.
 // False when the origin lies inside a full tetrahedron (overlap).
-bool reduce(std::vector<Vertex>& simplex, Eigen::Vector3d& v, Eigen::Vector3d& on_hull, Eigen::Vector3d& on_triangle) {
-  const int m = static_cast<int>(simplex.size());
+bool reduce(Simplex& simplex, Eigen::Vector3d& v, Eigen::Vector3d& on_hull, Eigen::Vector3d& on_triangle) {
+  const int m = simplex.size;
   double best = INFINITY;
   int best_set = 0;
   double best_weights[4] = {0, 0, 0, 0};
@@ -26,13 +32,14 @@ bool reduce(std::vector<Vertex>& simplex, Eigen::Vector3d& v, Eigen::Vector3d& o
       if (set & (1 << i)) index[count++] = i;
     double weights[4] = {1, 0, 0, 0};
     if (count > 1) {  // minimize |w0 + E mu| over mu: (E^T E) mu = -E^T w0
-      Eigen::Matrix<double, 3, Eigen::Dynamic> e(3, count - 1);
-      for (int i = 1; i < count; ++i) e.col(i - 1) = simplex[index[i]].w - simplex[index[0]].w;
-      const Eigen::MatrixXd gram = e.transpose() * e;
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(gram);
+      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;  // fixed storage, no allocation
+      Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3> e(3, count - 1);
+      for (int i = 1; i < count; ++i) e.col(i - 1) = simplex.vertex[index[i]].w - simplex.vertex[index[0]].w;
+      const Small gram = e.transpose() * e;
+      Eigen::FullPivLU<Small> lu(gram);
       lu.setThreshold(1e-12);
       if (lu.rank() < count - 1) continue;  // degenerate face
-      const Eigen::VectorXd mu = lu.solve(-e.transpose() * simplex[index[0]].w);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> mu = lu.solve(-e.transpose() * simplex.vertex[index[0]].w);
       weights[0] = 1 - mu.sum();
       for (int i = 1; i < count; ++i) weights[i] = mu[i - 1];
     }
@@ -40,7 +47,7 @@ bool reduce(std::vector<Vertex>& simplex, Eigen::Vector3d& v, Eigen::Vector3d& o
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int i = 0; i < count; ++i) {
       inside = inside && weights[i] >= 0;
-      p += weights[i] * simplex[index[i]].w;
+      p += weights[i] * simplex.vertex[index[i]].w;
     }
     if (!inside) continue;
     if (count == 4) return false;  // the origin inside the tetrahedron
@@ -49,15 +56,16 @@ bool reduce(std::vector<Vertex>& simplex, Eigen::Vector3d& v, Eigen::Vector3d& o
       for (int i = 0; i < 4; ++i) best_weights[i] = weights[i];
     }
   }
-  std::vector<Vertex> kept;
+  Simplex kept;
   v.setZero(), on_hull.setZero(), on_triangle.setZero();
   for (int i = 0, k = 0; i < m; ++i)
     if (best_set & (1 << i)) {
       const double weight = best_weights[k++];
-      v += weight * simplex[i].w, on_hull += weight * simplex[i].on_hull, on_triangle += weight * simplex[i].on_triangle;
-      kept.push_back(simplex[i]);
+      const Vertex& x = simplex.vertex[i];
+      v += weight * x.w, on_hull += weight * x.on_hull, on_triangle += weight * x.on_triangle;
+      kept.vertex[kept.size++] = x;
     }
-  simplex = std::move(kept);
+  simplex = kept;
   return true;
 }
 
@@ -93,9 +101,10 @@ BoxNearest hull_triangle_distance(const std::vector<Eigen::Vector3d>& points, co
     return s;
   };
   BoxNearest out;
-  std::vector<Vertex> simplex = {support(a - points.front())};
-  Eigen::Vector3d v = simplex.front().w;
-  out.on_box = simplex.front().on_hull, out.on_object = simplex.front().on_triangle;
+  Simplex simplex;
+  simplex.vertex[simplex.size++] = support(a - points.front());
+  Eigen::Vector3d v = simplex.vertex[0].w;
+  out.on_box = simplex.vertex[0].on_hull, out.on_object = simplex.vertex[0].on_triangle;
   for (int iteration = 0; iteration < 64; ++iteration) {
     const double vv = v.squaredNorm();
     if (vv == 0) break;
@@ -106,9 +115,9 @@ BoxNearest hull_triangle_distance(const std::vector<Eigen::Vector3d>& points, co
       return out;
     }
     bool known = false;
-    for (const auto& x : simplex) known = known || x.w == s.w;
+    for (int i = 0; i < simplex.size; ++i) known = known || simplex.vertex[i].w == s.w;
     if (known || vv - vw <= 1e-13 * vv) break;  // converged: the gap bounds the error
-    simplex.push_back(s);
+    simplex.vertex[simplex.size++] = s;
     if (!reduce(simplex, v, out.on_box, out.on_object)) {
       v.setZero();
       break;
