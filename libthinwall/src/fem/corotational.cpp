@@ -83,8 +83,38 @@ Matrix3x18 spin_fitter(const Plane& p) {
   return g;
 }
 
-// K_GG = -d(G^T m)/d(corner coordinates) P_t: the change of the spin-fitter with the geometry.
-Matrix18 fitter_geometric_stiffness(const Plane& p, const Vector3& m, const Matrix18& projector) {
+// The spin-fitter's nonzero entries: row 0 and 1 at the corners' w (columns 6a+2), row 2 at
+// v_0 and v_1 (columns 1 and 7). The products below use them, not the 3x18 dense G.
+constexpr int kFitterW[3] = {2, 8, 14};
+
+// out -= x G for x (n x 3).
+template <int N>
+void subtract_times_fitter(const Eigen::Matrix<double, N, 3>& x, const Matrix3x18& g,
+                           Eigen::Matrix<double, N, 18>& out) {
+  for (int c : kFitterW) out.col(c) -= x.col(0) * g(0, c) + x.col(1) * g(1, c);
+  out.col(1) -= x.col(2) * g(2, 1);
+  out.col(7) -= x.col(2) * g(2, 7);
+}
+
+// out -= G^T y for y (3 x 18).
+void subtract_fitter_transpose_times(const Matrix3x18& y, const Matrix3x18& g, Matrix18& out) {
+  for (int c : kFitterW) out.row(c) -= g(0, c) * y.row(0) + g(1, c) * y.row(1);
+  out.row(1) -= g(2, 1) * y.row(2);
+  out.row(7) -= g(2, 7) * y.row(2);
+}
+
+// S^T y for the spin lever S (translational rows -[x_a]x, rotational rows I) and y (18 x m).
+template <int M>
+Eigen::Matrix<double, 3, M> lever_transpose_times(const Matrix3& local, const Eigen::Matrix<double, 18, M>& y) {
+  Eigen::Matrix<double, 3, M> out = Eigen::Matrix<double, 3, M>::Zero();
+  for (int a = 0; a < 3; ++a)
+    out.noalias() += spin(local.col(a)).lazyProduct(y.template middleRows<3>(6 * a)) + y.template middleRows<3>(6 * a + 3);
+  return out;
+}
+
+// K_GG = -d(G^T m)/d(corner coordinates) P_t, added to k: the change of the spin-fitter with the
+// geometry (d has nonzero rows only at the fitter's nonzero columns).
+void add_fitter_geometric_stiffness(const Plane& p, const Vector3& m, const Matrix18& projector, Matrix18& k) {
   Eigen::Matrix<double, 18, 6> d = Eigen::Matrix<double, 18, 6>::Zero();  // columns x0 y0 x1 y1 x2 y2
   const double area2 = p.twice_area;
   for (int a = 0; a < 3; ++a) {
@@ -106,7 +136,93 @@ Matrix18 fitter_geometric_stiffness(const Plane& p, const Vector3& m, const Matr
     rows.row(2 * q) = projector.row(6 * q);
     rows.row(2 * q + 1) = projector.row(6 * q + 1);
   }
-  return -d * rows;
+  for (int r : {1, 7, 2, 8, 14}) k.row(r).noalias() -= d.row(r).lazyProduct(rows);
+}
+
+// What the tangent of corotational_response needs from its force computation.
+struct TangentInputs {
+  const Matrix18& local_stiffness;
+  const Matrix3& frame;  // rows e1 e2 e3 of the current triangle
+  const Matrix3& local;  // column a: corner a less the centroid, current frame
+  const Plane& plane;
+  const Matrix3x18& g;   // spin-fitter
+  const std::array<Matrix3, 3>& h;      // inverse rotation Jacobians of the corners
+  const std::array<Vector3, 3>& theta;  // deformational rotations
+  const Vector18& f_local;              // K_l times the deformation
+  const Vector18& f_hat;                // f_local with the moments turned by H^T
+  const Vector18& f_projected;          // P^T f_hat
+};
+
+// x -= x M for the mean of the corner translations M (I/3 in every translational 3x3 block).
+template <int N>
+void subtract_mean_translation_columns(Eigen::Matrix<double, N, 18>& x) {
+  const Eigen::Matrix<double, N, 3> mean = (x.template middleCols<3>(0) + x.template middleCols<3>(6) + x.template middleCols<3>(12)) / 3;
+  for (int a = 0; a < 3; ++a) x.template middleCols<3>(6 * a) -= mean;
+}
+
+// The consistent tangent (global) T^T (P^T H^T K_l H P + K_GR + K_GP + K_GG + K_GM) T. Every
+// product with the projector P = I - S G - M goes through its factors (S the 18x3 spin lever, G
+// the spin-fitter with 8 nonzeros, M the mean of the corner translations), about a quarter of
+// the dense products' work.
+Matrix18 corotational_tangent(const TangentInputs& in) {
+  Matrix18 projector = Matrix18::Identity();  // P, for the rows K_GG and K_GM need
+  {
+    Matrix18x3 lever;  // S: translational rows -[x_a]x, rotational rows I
+    for (int a = 0; a < 3; ++a) {
+      lever.block<3, 3>(6 * a, 0) = -spin(in.local.col(a));
+      lever.block<3, 3>(6 * a + 3, 0).setIdentity();
+    }
+    subtract_times_fitter<18>(lever, in.g, projector);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) projector.block<3, 3>(6 * a, 6 * b) -= Matrix3::Identity() / 3;
+  }
+  // A = H^T K_l H (H = diag(I, H_0, I, H_1, I, H_2)), then A P = A - (A S) G - A M and
+  // P^T (A P) = A P - G^T (S^T A P) - M (A P).
+  Matrix18 k = in.local_stiffness;
+  for (int a = 0; a < 3; ++a) {
+    const Matrix18x3 column = k.middleCols<3>(6 * a + 3).lazyProduct(in.h[a]);
+    k.middleCols<3>(6 * a + 3) = column;
+  }
+  for (int a = 0; a < 3; ++a) {
+    const Matrix3x18 row = in.h[a].transpose().lazyProduct(k.middleRows<3>(6 * a + 3));
+    k.middleRows<3>(6 * a + 3) = row;
+  }
+  {
+    const Matrix18x3 a_lever = lever_transpose_times<18>(in.local, Matrix18(k.transpose())).transpose();  // A S (A symmetric)
+    subtract_mean_translation_columns<18>(k);
+    subtract_times_fitter<18>(a_lever, in.g, k);
+    const Matrix3x18 lever_ap = lever_transpose_times<18>(in.local, k);  // S^T A P
+    Matrix18 kt = k.transpose();
+    subtract_mean_translation_columns<18>(kt);  // (M A P)^T = (A P)^T M
+    k = kt.transpose();
+    subtract_fitter_transpose_times(lever_ap, in.g, k);
+  }
+  // K_GR = -F_nm G: the rotation of the frame.
+  Matrix18x3 f_nm, f_n = Matrix18x3::Zero();
+  for (int q = 0; q < 6; ++q) f_nm.block<3, 3>(3 * q, 0) = spin(in.f_projected.segment<3>(3 * q));
+  subtract_times_fitter<18>(f_nm, in.g, k);
+  // K_GP = -G^T (F_n^T P): the change of the lever.
+  for (int a = 0; a < 3; ++a) f_n.block<3, 3>(6 * a, 0) = spin(in.f_hat.segment<3>(6 * a));
+  {
+    Matrix3x18 fn_p = f_n.transpose();
+    subtract_mean_translation_columns<3>(fn_p);  // before the fitter's part, which changes translational columns
+    subtract_times_fitter<3>(Matrix3(lever_transpose_times<3>(in.local, f_n).transpose()), in.g, fn_p);
+    subtract_fitter_transpose_times(fn_p, in.g, k);
+  }
+  add_fitter_geometric_stiffness(in.plane, lever_transpose_times<1>(in.local, in.f_hat), projector, k);
+  // K_GM = P^T Lambda H P, Lambda nonzero only in the rotational blocks; the rotational rows of P
+  // are E_a^T - G (E_a: the identity at corner a's rotations).
+  for (int a = 0; a < 3; ++a) {
+    const Matrix3 lambda_h = moment_correction(in.theta[a], in.f_local.segment<3>(6 * a + 3)).lazyProduct(in.h[a]);
+    const Matrix3x18 y = lambda_h.lazyProduct(projector.middleRows<3>(6 * a + 3));
+    k.middleRows<3>(6 * a + 3) += y;
+    subtract_fitter_transpose_times(y, in.g, k);
+  }
+  Matrix18 out;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      out.block<3, 3>(3 * i, 3 * j).noalias() = in.frame.transpose() * k.block<3, 3>(3 * i, 3 * j) * in.frame;
+  return out;
 }
 
 }  // namespace
@@ -185,48 +301,7 @@ Vector18 corotational_response(const CorotationalTriangle& element, const std::a
   for (int k = 0; k < 6; ++k) force.segment<3>(3 * k) = frame.transpose() * f_projected.segment<3>(3 * k);
   if (!tangent) return force;
 
-  Matrix18 projector = Matrix18::Identity() - lever * g;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) projector.block<3, 3>(6 * a, 6 * b) -= Matrix3::Identity() / 3;
-
-  // H P: P with the rotational rows of each corner turned by its H_a (H is I elsewhere).
-  Matrix18 hp = projector;
-  for (int a = 0; a < 3; ++a) hp.middleRows<3>(6 * a + 3) = h[a] * projector.middleRows<3>(6 * a + 3);
-  // (H P)^T K_l (H P) by the two uncoupled 9x9 parts of K_l (membrane u v theta_z, bending
-  // w theta_x theta_y), a third of the dense product's work.
-  Matrix18 k_local;
-  {
-    static const int part_dof[2][3] = {{0, 1, 5}, {2, 3, 4}};
-    Eigen::Matrix<double, 9, 18> rows, product;
-    Eigen::Matrix<double, 9, 9> part;
-    for (int q = 0; q < 2; ++q) {
-      for (int i = 0; i < 9; ++i) {
-        const int di = 6 * (i / 3) + part_dof[q][i % 3];
-        rows.row(i) = hp.row(di);
-        for (int j = 0; j < 9; ++j) part(i, j) = element.local_stiffness(di, 6 * (j / 3) + part_dof[q][j % 3]);
-      }
-      product.noalias() = part * rows;
-      if (q == 0)
-        k_local.noalias() = rows.transpose() * product;
-      else
-        k_local.noalias() += rows.transpose() * product;
-    }
-  }
-  Matrix18x3 f_nm, f_n = Matrix18x3::Zero();
-  for (int k = 0; k < 6; ++k) f_nm.block<3, 3>(3 * k, 0) = spin(f_projected.segment<3>(3 * k));
-  for (int a = 0; a < 3; ++a) f_n.block<3, 3>(6 * a, 0) = spin(f_hat.segment<3>(6 * a));
-  k_local.noalias() -= f_nm * g;                                  // K_GR: rotation of the frame
-  k_local.noalias() -= g.transpose() * (f_n.transpose() * projector);  // K_GP: change of the lever
-  k_local += fitter_geometric_stiffness(plane, lever.transpose() * f_hat, projector);
-  // K_GM = P^T Lambda H P, Lambda nonzero only in the rotational blocks of the corners.
-  for (int a = 0; a < 3; ++a) {
-    const Matrix3x18 lambda_hp =
-        moment_correction(theta[a], f_local.segment<3>(6 * a + 3)) * hp.middleRows<3>(6 * a + 3);
-    k_local.noalias() += projector.middleRows<3>(6 * a + 3).transpose() * lambda_hp;
-  }
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      tangent->block<3, 3>(3 * i, 3 * j).noalias() = frame.transpose() * k_local.block<3, 3>(3 * i, 3 * j) * frame;
+  *tangent = corotational_tangent({element.local_stiffness, frame, local, plane, g, h, theta, f_local, f_hat, f_projected});
   return force;
 }
 
