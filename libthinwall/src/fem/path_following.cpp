@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <Eigen/Dense>
 
@@ -30,21 +31,28 @@ class Tracer {
  public:
   Tracer(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& options, PathResult& result)
       : shell_(shell), load_(load), o_(options), result_(result), load_norm_(load.norm()),
-        weight_(Eigen::VectorXd::Zero(shell.equations())), factor_(shell.threads()) {
+        weight_(Eigen::VectorXd::Zero(shell.equations())) {
+    for (Slot& slot : slots_) slot.factor = std::make_unique<IndefiniteFactor>(shell.threads());
     const DofNumbering& dofs = shell.dofs();
     for (size_t d = 0; d < dofs.equation.size(); ++d)
       if (dofs.equation[d] >= 0 && d % 6 < 3) weight_[dofs.equation[d]] = 1.0;  // translations only
   }
 
   // Factors the tangent at a state (its symmetric part; the full element tangents are kept for
-  // the unsymmetric solves); false when it is singular.
+  // the unsymmetric solves) into the slot that does not hold the last point's factor, and solves
+  // with it from now on; false when it is singular.
   bool factor_at(const ShellState& state) {
-    shell_.evaluate(state, &tangent_, o_.unsymmetric_iterations > 0 ? &element_tangents_ : nullptr);
-    const bool regular = factor_.factorize(tangent_);
-    result_.factorizations = factor_.factorizations();
-    changed_ = true;
+    current_ = 1 - point_;
+    Slot& slot = slots_[current_];
+    shell_.evaluate(state, &slot.tangent, o_.unsymmetric_iterations > 0 ? &slot.element_tangents : nullptr);
+    const bool regular = slot.factor->factorize(slot.tangent);
+    result_.factorizations = slots_[0].factor->factorizations() + slots_[1].factor->factorizations();
     return regular;
   }
+  // The factor solved with now becomes the last point's (kept through the next step's iterates).
+  void accept_point() { point_ = current_; }
+  // Solves with the last point's factor again (after a failed step): no refactorization.
+  void restore_point() { current_ = point_; }
   // True when the last factorization was made in the last step at an iterate that the step's
   // later corrections moved by at most 10 % of the step's increment (translations): its inertia
   // and factor then serve the converged point (an eigenvalue would have to cross zero within
@@ -54,10 +62,7 @@ class Tracer {
     const Eigen::VectorXd since = increment - factored_increment_;
     return dot(since, since) <= 1e-2 * dot(increment, increment);
   }
-  // Whether the factor changed since the last forget_changes.
-  bool changed() const { return changed_; }
-  void forget_changes() { changed_ = false; }
-  int32_t negative_pivots() const { return factor_.negative_pivots(); }
+  int32_t negative_pivots() const { return slots_[current_].factor->negative_pivots(); }
   // The reference load at a state.
   Eigen::VectorXd load_at(const ShellState& state) const {
     return o_.follower_load ? o_.follower_load(state) : load_;
@@ -69,10 +74,11 @@ class Tracer {
   // -load d(f)/du at that state (central differences of the follower load along each Krylov vector).
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0,
                         double tolerance = 1e-10, bool krylov = true) const {
+    const Slot& slot = slots_[current_];
     Eigen::VectorXd x(b.size());
-    factor_.solve(b.data(), x.data());
+    slot.factor->solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
-    if (m <= 0 || element_tangents_.empty() || !krylov) return x;
+    if (m <= 0 || slot.element_tangents.empty() || !krylov) return x;
     const double beta = b.norm();
     if (!(beta > 0)) return x;
     std::vector<Eigen::VectorXd> v{b / beta}, z;
@@ -85,9 +91,9 @@ class Tracer {
         z.push_back(x / beta);  // M^-1 v_0, solved above
       } else {
         z.emplace_back(b.size());
-        factor_.solve(v[j].data(), z[j].data());
+        slot.factor->solve(v[j].data(), z[j].data());
       }
-      Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
+      Eigen::VectorXd w = shell_.multiply(slot.element_tangents, z[j]);
       if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
       for (int i = 0; i <= j; ++i) {
         h(i, j) = w.dot(v[i]);
@@ -227,10 +233,15 @@ class Tracer {
   PathResult& result_;
   double load_norm_;
   Eigen::VectorXd weight_;
-  LowerCsc tangent_;
-  std::vector<Matrix18> element_tangents_;
-  IndefiniteFactor factor_;
-  bool changed_ = false;
+  // Two factors: the last converged point's, kept while a step factors at its iterates, so a
+  // failed step goes back to it without a refactorization; and the iterates'.
+  struct Slot {
+    LowerCsc tangent;
+    std::vector<Matrix18> element_tangents;
+    std::unique_ptr<IndefiniteFactor> factor;
+  };
+  Slot slots_[2];
+  int current_ = 0, point_ = 0;  // the slot solved with now, and the last point's
   bool factored_in_step_ = false;      // the last step factored at one of its iterates,
   Eigen::VectorXd factored_increment_;  // where its increment was this
 };
@@ -283,6 +294,7 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
   start.measure = o.measure ? o.measure(start.state) : 0;
   if (!tracer.factor_at(start.state))
     throw Error(Status::singular, "path following: the initial tangent is singular (a mechanism)");
+  tracer.accept_point();
   start.negative_pivots = tracer.negative_pivots();
   r.points.push_back(std::move(start));
   std::vector<double> arc{0.0};
@@ -318,15 +330,13 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     }
     if (radius == 0) predicted = step_load * response;
     PathPoint next;
-    tracer.forget_changes();
     bool converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
     // An arc that ends past final_load (its predictor fell short of it) is redone landing on it.
     if (converged && radius > 0 && next.load > o.final_load * (1 + 1e-12)) {
-      if (tracer.changed() && !tracer.factor_at(from.state)) break;
+      tracer.restore_point();
       radius = 0;
       step_load = o.final_load - from.load;
       predicted = step_load * response;
-      tracer.forget_changes();
       converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
     }
     // The corrector may settle on the arc's intersection behind the start, which retraces the
@@ -340,12 +350,13 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
         r.notes.push_back(format("gave up at load %.6g after %.0f cut-backs", from.load, failures));
         break;
       }
-      if (tracer.changed() && !tracer.factor_at(from.state)) break;  // restore the start's tangent
+      tracer.restore_point();
       continue;
     }
     failures = 0;
     next.measure = o.measure ? o.measure(next.state) : 0;
     const bool regular = tracer.factored_near(increment) || tracer.factor_at(next.state);
+    if (regular) tracer.accept_point();
     next.negative_pivots = regular ? tracer.negative_pivots() : -1;
     arc.push_back(arc.back() + std::sqrt(tracer.dot(increment, increment)));
     history.before = std::move(history.previous);

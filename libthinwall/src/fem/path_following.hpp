@@ -3,7 +3,9 @@
 // limit points; after two steps its predictor is the parabola through the last three points),
 // with adaptive steps and cut-backs. The inertia of the tangent at each point (negative pivots,
 // fem/indefinite_factor.hpp: 0 while the supernodal Cholesky succeeds, else counted by an LDL^T)
-// marks limit and bifurcation points; a negative pivot is never an error here.
+// marks limit and bifurcation points; a negative pivot is never an error here. The last converged
+// point's factor is kept while a step factors at its iterates, so a step that fails goes back to
+// it without a refactorization.
 #pragma once
 #include <cstdint>
 #include <functional>
