@@ -44,9 +44,18 @@ class Tracer {
   bool factor_at(const ShellState& state) {
     current_ = 1 - point_;
     Slot& slot = slots_[current_];
+    // A factor whose last matrix was indefinite sends the next one to the LDL^T first
+    // (fem/indefinite_factor.hpp); an iterate near a positive definite point starts afresh on
+    // the Cholesky (the symbolic analysis is shared with the point's factor).
+    if (slot.factored && slot.factor->negative_pivots() > 0 && slots_[point_].factor->negative_pivots() == 0) {
+      retired_factorizations_ += slot.factor->factorizations();
+      slot.factor = std::make_unique<IndefiniteFactor>(shell_.threads());
+    }
     shell_.evaluate(state, &slot.tangent, o_.unsymmetric_iterations > 0 ? &slot.element_tangents : nullptr);
     const bool regular = slot.factor->factorize(slot.tangent);
-    result_.factorizations = slots_[0].factor->factorizations() + slots_[1].factor->factorizations();
+    slot.factored = regular;
+    result_.factorizations =
+        retired_factorizations_ + slots_[0].factor->factorizations() + slots_[1].factor->factorizations();
     return regular;
   }
   // The factor solved with now becomes the last point's (kept through the next step's iterates).
@@ -239,9 +248,11 @@ class Tracer {
     LowerCsc tangent;
     std::vector<Matrix18> element_tangents;
     std::unique_ptr<IndefiniteFactor> factor;
+    bool factored = false;  // its last factorization succeeded
   };
   Slot slots_[2];
   int current_ = 0, point_ = 0;  // the slot solved with now, and the last point's
+  int retired_factorizations_ = 0;  // of factors replaced by fresh ones
   bool factored_in_step_ = false;      // the last step factored at one of its iterates,
   Eigen::VectorXd factored_increment_;  // where its increment was this
 };
