@@ -72,6 +72,9 @@ class Tracer {
     return dot(since, since) <= 1e-2 * dot(increment, increment);
   }
   int32_t negative_pivots() const { return slots_[current_].factor->negative_pivots(); }
+  // K^-1 f solved when the last step factored at an iterate (f there; the fixed load unless a
+  // follower load): what solve of a fixed load gives again while that factor serves.
+  const Eigen::VectorXd& factored_response() const { return factored_response_; }
   // The reference load at a state.
   Eigen::VectorXd load_at(const ShellState& state) const {
     return o_.follower_load ? o_.follower_load(state) : load_;
@@ -205,6 +208,7 @@ class Tracer {
         factored_increment_ = increment;
         factored_in_step_ = true;
         ut = solve(reference, &out.state, out.load);
+        factored_response_ = ut;
       }
       previous_residual = norm;
       // Inexact Newton: the correction need only bring the residual well below the target.
@@ -255,6 +259,7 @@ class Tracer {
   int retired_factorizations_ = 0;  // of factors replaced by fresh ones
   bool factored_in_step_ = false;      // the last step factored at one of its iterates,
   Eigen::VectorXd factored_increment_;  // where its increment was this
+  Eigen::VectorXd factored_response_;   // and K^-1 f it solved there
 };
 
 // Refines the first critical point: the load maximum for a limit point (parabola through the
@@ -366,7 +371,8 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     }
     failures = 0;
     next.measure = o.measure ? o.measure(next.state) : 0;
-    const bool regular = tracer.factored_near(increment) || tracer.factor_at(next.state);
+    const bool factored_near = tracer.factored_near(increment);
+    const bool regular = factored_near || tracer.factor_at(next.state);
     if (regular) tracer.accept_point();
     next.negative_pivots = regular ? tracer.negative_pivots() : -1;
     arc.push_back(arc.back() + std::sqrt(tracer.dot(increment, increment)));
@@ -376,7 +382,11 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     history.previous_dlambda = next.load - from.load;
     r.points.push_back(std::move(next));
     const PathPoint& last = r.points.back();
-    if (regular) response = tracer.solve(tracer.load_at(last.state), &last.state, last.load);
+    // On the iterate's factor a fixed load's K^-1 f is the one the step solved there.
+    if (regular && factored_near && !o.follower_load)
+      response = tracer.factored_response();
+    else if (regular)
+      response = tracer.solve(tracer.load_at(last.state), &last.state, last.load);
     if (r.critical == CriticalKind::none && last.negative_pivots != r.points.front().negative_pivots) {
       r.critical_index = r.points.size() - 2;
       // Past a limit point the load-direction tangent turns against the path; past a
