@@ -12,21 +12,6 @@
 
 namespace {
 
-// The hinged cylindrical roof of Sze, Liu & Lo (2004) §3.8 on an n x n grid, loaded at its centre.
-tw_bench::ShellProblem roof(int n, int32_t& centre) {
-  const double radius = 2540, half_length = 254, half_angle = 0.1;
-  tw_bench::ShellProblem p = tw_bench::grid(n, [&](double s, double t) {
-    const double phi = half_angle * (2 * t - 1);
-    return Eigen::Vector3d(half_length * (2 * s - 1), radius * std::sin(phi), radius * std::cos(phi) - radius);
-  });
-  p.thickness = 12.7;
-  p.material = {3102.75, 0.3};
-  p.fix([&](int, int j) { return j == 0 || j == n; }, {tw_bench::UX, tw_bench::UY, tw_bench::UZ});
-  centre = p.at(n / 2, n / 2);
-  p.force(n / 2, n / 2, Eigen::Vector3d(0, 0, -3000));
-  return p;
-}
-
 tw::fem::NonlinearShell shell_of(const tw_bench::ShellProblem& p, int threads) {
   const int32_t nv = static_cast<int32_t>(p.vertices.rows());
   return tw::fem::NonlinearShell(p.vertices, p.faces, std::vector<double>(nv, p.thickness), p.material,
@@ -35,7 +20,7 @@ tw::fem::NonlinearShell shell_of(const tw_bench::ShellProblem& p, int threads) {
 
 TEST(NonlinearThreads, ForceTangentAndProductOnOneAndTwoThreadsAreBitForBitEqual) {
   int32_t centre = 0;
-  const tw_bench::ShellProblem p = roof(32, centre);  // 1089 vertices: several vertex blocks per thread
+  const tw_bench::ShellProblem p = tw_bench::hinged_roof(32, centre);  // 1089 vertices: several vertex blocks per thread
   const tw::fem::NonlinearShell one = shell_of(p, 1), two = shell_of(p, 2);
   // A random deformed state: translations of a few units, rotations up to 0.2 rad.
   std::mt19937 rng(11);
@@ -59,7 +44,7 @@ TEST(NonlinearThreads, ForceTangentAndProductOnOneAndTwoThreadsAreBitForBitEqual
 
 TEST(NonlinearThreads, ArcLengthPathThroughTheRoofsLimitPointOnOneAndTwoThreadsAgreesTo1e12) {
   int32_t centre = 0;
-  const tw_bench::ShellProblem p = roof(16, centre);
+  const tw_bench::ShellProblem p = tw_bench::hinged_roof(16, centre);
   tw::fem::PathOptions o;
   o.control = tw::fem::PathControl::arc_length;
   o.first_increment = 0.1;

@@ -93,25 +93,10 @@ TEST(NonlinearValidation, CantileverEndMoment16x1TipWithin2PercentOfLengthOfTheE
   }
 }
 
-// Hinged cylindrical roof (Sze §3.8, Table 9a) on an n x n full-roof grid.
-tw_bench::ShellProblem hinged_roof(int n, int32_t& centre) {
-  const double radius = 2540, half_length = 254, half_angle = 0.1;
-  tw_bench::ShellProblem p = tw_bench::grid(n, [&](double s, double t) {
-    const double phi = half_angle * (2 * t - 1);
-    return Eigen::Vector3d(half_length * (2 * s - 1), radius * std::sin(phi), radius * std::cos(phi) - radius);
-  });
-  p.thickness = 12.7;
-  p.material = {3102.75, 0.3};
-  p.fix([&](int, int j) { return j == 0 || j == n; }, {tw_bench::UX, tw_bench::UY, tw_bench::UZ});
-  centre = p.at(n / 2, n / 2);
-  p.force(n / 2, n / 2, Eigen::Vector3d(0, 0, -3000));
-  return p;
-}
-
 TEST(NonlinearValidation, HingedRoof24x24ArcLengthPassesBothLimitPointsWithin3Percent_validation) {
   // Upper limit P/P_max 0.7421 at -W_C 11.293, lower limit 0.1729 at -W_C 19.852 (P_max 3000).
   int32_t centre = 0;
-  const tw_bench::ShellProblem p = hinged_roof(24, centre);
+  const tw_bench::ShellProblem p = tw_bench::hinged_roof(24, centre);
   PathOptions o;
   o.control = PathControl::arc_length;
   o.first_increment = 0.05;

@@ -121,6 +121,22 @@ inline ShellProblem scordelis_lo(int n) {
   return p;
 }
 
+// Hinged cylindrical roof of Sze, Liu & Lo (2004) §3.8 (Table 9a) on an n x n full-roof grid: R 2540,
+// L 254, 0.1 rad, t 12.7, E 3102.75, nu 0.3; straight edges hinged, P_max 3000 down at the centre.
+inline ShellProblem hinged_roof(int n, int32_t& centre) {
+  const double radius = 2540, half_length = 254, half_angle = 0.1;
+  ShellProblem p = grid(n, [&](double s, double t) {
+    const double phi = half_angle * (2 * t - 1);
+    return Eigen::Vector3d(half_length * (2 * s - 1), radius * std::sin(phi), radius * std::cos(phi) - radius);
+  });
+  p.thickness = 12.7;
+  p.material = {3102.75, 0.3};
+  p.fix([&](int, int j) { return j == 0 || j == n; }, {UX, UY, UZ});
+  centre = p.at(n / 2, n / 2);
+  p.force(n / 2, n / 2, Eigen::Vector3d(0, 0, -3000));
+  return p;
+}
+
 // Pinched hemisphere with an 18 degree hole (MacNeal & Harder 1985): R 10, t 0.04, E 6.825e7,
 // nu 0.3; quarter with loads +1 along x at (R, 0, 0) and -1 along y at (0, R, 0) (F = 2 on the
 // whole shell); radial displacement under the load at (R, 0, 0).
