@@ -51,8 +51,9 @@ class Tracer {
       retired_factorizations_ += slot.factor->factorizations();
       slot.factor = std::make_unique<IndefiniteFactor>(shell_.threads());
     }
-    shell_.evaluate(state, &slot.tangent, o_.unsymmetric_iterations > 0 ? &slot.element_tangents : nullptr);
-    const bool regular = slot.factor->factorize(slot.tangent);
+    shell_.evaluate(state, &tangent_, o_.unsymmetric_iterations > 0 ? &element_tangents_ : nullptr);
+    tangents_slot_ = current_;
+    const bool regular = slot.factor->factorize(tangent_);
     slot.factored = regular;
     result_.factorizations =
         retired_factorizations_ + slots_[0].factor->factorizations() + slots_[1].factor->factorizations();
@@ -90,7 +91,8 @@ class Tracer {
     Eigen::VectorXd x(b.size());
     slot.factor->solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
-    if (m <= 0 || slot.element_tangents.empty() || !krylov) return x;
+    // GMRES needs the element tangents of the factor solved with: those of the last factorization.
+    if (m <= 0 || element_tangents_.empty() || !krylov || tangents_slot_ != current_) return x;
     const double beta = b.norm();
     if (!(beta > 0)) return x;
     std::vector<Eigen::VectorXd> v{b / beta}, z;
@@ -105,7 +107,7 @@ class Tracer {
         z.emplace_back(b.size());
         slot.factor->solve(v[j].data(), z[j].data());
       }
-      Eigen::VectorXd w = shell_.multiply(slot.element_tangents, z[j]);
+      Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
       if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
       for (int i = 0; i <= j; ++i) {
         h(i, j) = w.dot(v[i]);
@@ -249,14 +251,17 @@ class Tracer {
   // Two factors: the last converged point's, kept while a step factors at its iterates, so a
   // failed step goes back to it without a refactorization; and the iterates'.
   struct Slot {
-    LowerCsc tangent;
-    std::vector<Matrix18> element_tangents;
     std::unique_ptr<IndefiniteFactor> factor;
     bool factored = false;  // its last factorization succeeded
   };
   Slot slots_[2];
   int current_ = 0, point_ = 0;  // the slot solved with now, and the last point's
   int retired_factorizations_ = 0;  // of factors replaced by fresh ones
+  // The tangent and element tangents of the last factorization (of slot tangents_slot_): GMRES
+  // runs only right after a factorization, so the point's factor needs none of its own.
+  LowerCsc tangent_;
+  std::vector<Matrix18> element_tangents_;
+  int tangents_slot_ = 0;
   bool factored_in_step_ = false;      // the last step factored at one of its iterates,
   Eigen::VectorXd factored_increment_;  // where its increment was this
   Eigen::VectorXd factored_response_;   // and K^-1 f it solved there
