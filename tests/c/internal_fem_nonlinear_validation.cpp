@@ -258,7 +258,7 @@ TEST(NonlinearValidation, RoofTangentPastItsLimitPointHasTheInertiaOfItsEigenval
   // The supernodal LDL^T's negative pivots on real shell tangents (an 8x8 hinged roof past its
   // upper limit point) equal the count of negative eigenvalues (dense) and CHOLMOD's simplicial.
   int32_t centre = 0;
-  const tw_bench::ShellProblem p = hinged_roof(8, centre);
+  const tw_bench::ShellProblem p = tw_bench::hinged_roof(8, centre);
   PathOptions o;
   o.control = PathControl::arc_length;
   o.max_steps = 60;
