@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include <Eigen/Dense>
 
@@ -30,21 +31,38 @@ class Tracer {
  public:
   Tracer(const NonlinearShell& shell, const Eigen::VectorXd& load, const PathOptions& options, PathResult& result)
       : shell_(shell), load_(load), o_(options), result_(result), load_norm_(load.norm()),
-        weight_(Eigen::VectorXd::Zero(shell.equations())), factor_(shell.threads()) {
+        weight_(Eigen::VectorXd::Zero(shell.equations())) {
+    for (Slot& slot : slots_) slot.factor = std::make_unique<IndefiniteFactor>(shell.threads());
     const DofNumbering& dofs = shell.dofs();
     for (size_t d = 0; d < dofs.equation.size(); ++d)
       if (dofs.equation[d] >= 0 && d % 6 < 3) weight_[dofs.equation[d]] = 1.0;  // translations only
   }
 
   // Factors the tangent at a state (its symmetric part; the full element tangents are kept for
-  // the unsymmetric solves); false when it is singular.
+  // the unsymmetric solves) into the slot that does not hold the last point's factor, and solves
+  // with it from now on; false when it is singular.
   bool factor_at(const ShellState& state) {
+    current_ = 1 - point_;
+    Slot& slot = slots_[current_];
+    // A factor whose last matrix was indefinite sends the next one to the LDL^T first
+    // (fem/indefinite_factor.hpp); an iterate near a positive definite point starts afresh on
+    // the Cholesky (the symbolic analysis is shared with the point's factor).
+    if (slot.factored && slot.factor->negative_pivots() > 0 && slots_[point_].factor->negative_pivots() == 0) {
+      retired_factorizations_ += slot.factor->factorizations();
+      slot.factor = std::make_unique<IndefiniteFactor>(shell_.threads());
+    }
     shell_.evaluate(state, &tangent_, o_.unsymmetric_iterations > 0 ? &element_tangents_ : nullptr);
-    const bool regular = factor_.factorize(tangent_);
-    result_.factorizations = factor_.factorizations();
-    changed_ = true;
+    tangents_slot_ = current_;
+    const bool regular = slot.factor->factorize(tangent_);
+    slot.factored = regular;
+    result_.factorizations =
+        retired_factorizations_ + slots_[0].factor->factorizations() + slots_[1].factor->factorizations();
     return regular;
   }
+  // The factor solved with now becomes the last point's (kept through the next step's iterates).
+  void accept_point() { point_ = current_; }
+  // Solves with the last point's factor again (after a failed step): no refactorization.
+  void restore_point() { current_ = point_; }
   // True when the last factorization was made in the last step at an iterate that the step's
   // later corrections moved by at most 10 % of the step's increment (translations): its inertia
   // and factor then serve the converged point (an eigenvalue would have to cross zero within
@@ -54,10 +72,10 @@ class Tracer {
     const Eigen::VectorXd since = increment - factored_increment_;
     return dot(since, since) <= 1e-2 * dot(increment, increment);
   }
-  // Whether the factor changed since the last forget_changes.
-  bool changed() const { return changed_; }
-  void forget_changes() { changed_ = false; }
-  int32_t negative_pivots() const { return factor_.negative_pivots(); }
+  int32_t negative_pivots() const { return slots_[current_].factor->negative_pivots(); }
+  // K^-1 f solved when the last step factored at an iterate (f there; the fixed load unless a
+  // follower load): what solve of a fixed load gives again while that factor serves.
+  const Eigen::VectorXd& factored_response() const { return factored_response_; }
   // The reference load at a state.
   Eigen::VectorXd load_at(const ShellState& state) const {
     return o_.follower_load ? o_.follower_load(state) : load_;
@@ -69,10 +87,12 @@ class Tracer {
   // -load d(f)/du at that state (central differences of the follower load along each Krylov vector).
   Eigen::VectorXd solve(const Eigen::VectorXd& b, const ShellState* state = nullptr, double load = 0,
                         double tolerance = 1e-10, bool krylov = true) const {
+    const Slot& slot = slots_[current_];
     Eigen::VectorXd x(b.size());
-    factor_.solve(b.data(), x.data());
+    slot.factor->solve(b.data(), x.data());
     const int m = o_.unsymmetric_iterations;
-    if (m <= 0 || element_tangents_.empty() || !krylov) return x;
+    // GMRES needs the element tangents of the factor solved with: those of the last factorization.
+    if (m <= 0 || element_tangents_.empty() || !krylov || tangents_slot_ != current_) return x;
     const double beta = b.norm();
     if (!(beta > 0)) return x;
     std::vector<Eigen::VectorXd> v{b / beta}, z;
@@ -85,7 +105,7 @@ class Tracer {
         z.push_back(x / beta);  // M^-1 v_0, solved above
       } else {
         z.emplace_back(b.size());
-        factor_.solve(v[j].data(), z[j].data());
+        slot.factor->solve(v[j].data(), z[j].data());
       }
       Eigen::VectorXd w = shell_.multiply(element_tangents_, z[j]);
       if (state && o_.follower_load && load != 0) w -= load * load_derivative(*state, z[j]);
@@ -190,6 +210,7 @@ class Tracer {
         factored_increment_ = increment;
         factored_in_step_ = true;
         ut = solve(reference, &out.state, out.load);
+        factored_response_ = ut;
       }
       previous_residual = norm;
       // Inexact Newton: the correction need only bring the residual well below the target.
@@ -227,12 +248,23 @@ class Tracer {
   PathResult& result_;
   double load_norm_;
   Eigen::VectorXd weight_;
+  // Two factors: the last converged point's, kept while a step factors at its iterates, so a
+  // failed step goes back to it without a refactorization; and the iterates'.
+  struct Slot {
+    std::unique_ptr<IndefiniteFactor> factor;
+    bool factored = false;  // its last factorization succeeded
+  };
+  Slot slots_[2];
+  int current_ = 0, point_ = 0;  // the slot solved with now, and the last point's
+  int retired_factorizations_ = 0;  // of factors replaced by fresh ones
+  // The tangent and element tangents of the last factorization (of slot tangents_slot_): GMRES
+  // runs only right after a factorization, so the point's factor needs none of its own.
   LowerCsc tangent_;
   std::vector<Matrix18> element_tangents_;
-  IndefiniteFactor factor_;
-  bool changed_ = false;
+  int tangents_slot_ = 0;
   bool factored_in_step_ = false;      // the last step factored at one of its iterates,
   Eigen::VectorXd factored_increment_;  // where its increment was this
+  Eigen::VectorXd factored_response_;   // and K^-1 f it solved there
 };
 
 // Refines the first critical point: the load maximum for a limit point (parabola through the
@@ -283,6 +315,7 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
   start.measure = o.measure ? o.measure(start.state) : 0;
   if (!tracer.factor_at(start.state))
     throw Error(Status::singular, "path following: the initial tangent is singular (a mechanism)");
+  tracer.accept_point();
   start.negative_pivots = tracer.negative_pivots();
   r.points.push_back(std::move(start));
   std::vector<double> arc{0.0};
@@ -318,15 +351,13 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     }
     if (radius == 0) predicted = step_load * response;
     PathPoint next;
-    tracer.forget_changes();
     bool converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
     // An arc that ends past final_load (its predictor fell short of it) is redone landing on it.
     if (converged && radius > 0 && next.load > o.final_load * (1 + 1e-12)) {
-      if (tracer.changed() && !tracer.factor_at(from.state)) break;
+      tracer.restore_point();
       radius = 0;
       step_load = o.final_load - from.load;
       predicted = step_load * response;
-      tracer.forget_changes();
       converged = tracer.step(from, response, predicted, step_load, radius, next, increment);
     }
     // The corrector may settle on the arc's intersection behind the start, which retraces the
@@ -340,12 +371,14 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
         r.notes.push_back(format("gave up at load %.6g after %.0f cut-backs", from.load, failures));
         break;
       }
-      if (tracer.changed() && !tracer.factor_at(from.state)) break;  // restore the start's tangent
+      tracer.restore_point();
       continue;
     }
     failures = 0;
     next.measure = o.measure ? o.measure(next.state) : 0;
-    const bool regular = tracer.factored_near(increment) || tracer.factor_at(next.state);
+    const bool factored_near = tracer.factored_near(increment);
+    const bool regular = factored_near || tracer.factor_at(next.state);
+    if (regular) tracer.accept_point();
     next.negative_pivots = regular ? tracer.negative_pivots() : -1;
     arc.push_back(arc.back() + std::sqrt(tracer.dot(increment, increment)));
     history.before = std::move(history.previous);
@@ -354,7 +387,11 @@ PathResult follow_path(const NonlinearShell& shell, const Eigen::VectorXd& load,
     history.previous_dlambda = next.load - from.load;
     r.points.push_back(std::move(next));
     const PathPoint& last = r.points.back();
-    if (regular) response = tracer.solve(tracer.load_at(last.state), &last.state, last.load);
+    // On the iterate's factor a fixed load's K^-1 f is the one the step solved there.
+    if (regular && factored_near && !o.follower_load)
+      response = tracer.factored_response();
+    else if (regular)
+      response = tracer.solve(tracer.load_at(last.state), &last.state, last.load);
     if (r.critical == CriticalKind::none && last.negative_pivots != r.points.front().negative_pivots) {
       r.critical_index = r.points.size() - 2;
       // Past a limit point the load-direction tangent turns against the path; past a
