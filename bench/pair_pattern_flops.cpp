@@ -5,9 +5,12 @@
 // normal one; or one way only, which would drop the partner's displacement u_y from the map),
 // with no pairs, and with only the pairs whose ends differ in height (along the antipode options'
 // up axis) by less than 2, 10, 30 and 60 mm: where the cost of the long pairs of the normal rule
-// (shoulder to the opposite body wall) comes from. Flops depend on the pattern only, and rotating a vertex's
-// translations leaves the stiffness's block pattern as it is, so this measures that lever before
-// building it. `build/bin/pair_pattern_flops MESH [max_pinch_width]` (a mesh file in metres,
+// (shoulder to the opposite body wall) comes from. A last table leaves the pairs rising 10 or
+// 30 mm or more out of the pattern and adds what sparse tree solves for their blocks of K^-1
+// would cost instead (SparseCholesky::path_solve_flops), as a ratio to today's factor and
+// inversion flops. Flops depend on the pattern only, and rotating a vertex's
+// translations leaves the stiffness's block pattern as it is, so this measures those levers before
+// building them. `build/bin/pair_pattern_flops MESH [max_pinch_width]` (a mesh file in metres,
 // e.g. written by thinwall.Mesh.save from thinwall.shapes.bottle_with_vertices).
 #include <cstdio>
 #include <cstdlib>
