@@ -62,9 +62,9 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> nearest_on_segments(const Eigen::Vec
   return {p1 + s * d1, p2 + t * d2};
 }
 
-// Distance from the point p (box frame) to the box.
-double point_box_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& p) {
-  return (p.cwiseAbs() - half).cwiseMax(0.0).norm();
+// Squared distance from the point p (box frame) to the box.
+double point_box_squared_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& p) {
+  return (p.cwiseAbs() - half).cwiseMax(0.0).squaredNorm();
 }
 
 }  // namespace
@@ -174,26 +174,9 @@ FaceGrid::FaceGrid(const Mesh& mesh) {
   }
 }
 
-BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint) const {
-  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
-    return box_triangle_distance(half, a, b, c, beyond);
-  });
-}
-
-BoxNearest FaceGrid::convex_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& half,
-                                     const Eigen::Isometry3d& placed, int hint) const {
-  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
-    // The triangle's box against the hull's box bounds the distance before GJK.
-    const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    BoxNearest out;
-    out.distance = (lo - half).cwiseMax(-half - hi).cwiseMax(0.0).norm();
-    return out.distance >= beyond ? out : hull_triangle_distance(points, a, b, c, beyond);
-  });
-}
-
+template <class MeasureTriangle>
 BoxNearest FaceGrid::search(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint,
-                            const std::function<BoxNearest(const Eigen::Vector3d&, const Eigen::Vector3d&,
-                                                           const Eigen::Vector3d&, double)>& measure_triangle) const {
+                            const MeasureTriangle& measure_triangle) const {
   const Eigen::Matrix3d to_box = placed.linear().transpose();
   const Eigen::Vector3d centre = placed.translation();
   const Eigen::Array3d extent = (placed.linear().cwiseAbs() * half).array();  // the box's own box, mesh frame
@@ -219,8 +202,13 @@ BoxNearest FaceGrid::search(const Eigen::Vector3d& half, const Eigen::Isometry3d
       for (int j = from.y(); j <= to.y(); ++j) {
         const size_t row = (size_t(k) * n_.y() + j) * n_.x();
         for (int32_t slot = cell_start_[row + from.x()]; from.x() <= to.x() && slot < cell_start_[row + to.x() + 1]; ++slot) {
-          const double bound = point_box_distance(half, to_box * (centroid_[slot] - centre)) - reach_[slot];
-          if (bound < best.distance && slot != seed) candidates.push_back({bound, slot});
+          // The square root only for the faces that pass the squared test (a hair looser: the
+          // test of the bound itself decides).
+          const double squared = point_box_squared_distance(half, to_box * (centroid_[slot] - centre));
+          const double within = best.distance + reach_[slot];
+          if (!(squared < within * within * (1 + 1e-12)) || slot == seed) continue;
+          const double bound = std::sqrt(squared) - reach_[slot];
+          if (bound < best.distance) candidates.push_back({bound, slot});
         }
       }
     // Without a seed, the face of the least bound first: its distance prunes the rest before sorting.
@@ -244,6 +232,23 @@ BoxNearest FaceGrid::search(const Eigen::Vector3d& half, const Eigen::Isometry3d
   best.on_box = placed * best.on_box;
   best.on_object = placed * best.on_object;
   return best;
+}
+
+BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint) const {
+  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
+    return box_triangle_distance(half, a, b, c, beyond);
+  });
+}
+
+BoxNearest FaceGrid::convex_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& half,
+                                     const Eigen::Isometry3d& placed, int hint) const {
+  return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
+    // The triangle's box against the hull's box bounds the distance before GJK.
+    const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    BoxNearest out;
+    out.distance = (lo - half).cwiseMax(-half - hi).cwiseMax(0.0).norm();
+    return out.distance >= beyond ? out : hull_triangle_distance(points, a, b, c, beyond);
+  });
 }
 
 }  // namespace tw::gripper

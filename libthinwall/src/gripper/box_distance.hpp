@@ -4,7 +4,6 @@
 // closing asks this instead of FCL for box elements.
 #pragma once
 #include <cmath>
-#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -43,10 +42,10 @@ class FaceGrid {
 
  private:
   // The seeded search of the faces near the box, each measured by measure_triangle(a, b, c,
-  // beyond) in the box frame.
+  // beyond) in the box frame (a template, defined and instantiated in the .cpp: inlined per face).
+  template <class MeasureTriangle>
   BoxNearest search(const Eigen::Vector3d& half, const Eigen::Isometry3d& placed, int hint,
-                    const std::function<BoxNearest(const Eigen::Vector3d&, const Eigen::Vector3d&,
-                                                   const Eigen::Vector3d&, double)>& measure_triangle) const;
+                    const MeasureTriangle& measure_triangle) const;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double h_ = 1;
   Eigen::Array3i n_ = Eigen::Array3i::Ones();
