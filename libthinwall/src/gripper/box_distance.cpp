@@ -88,8 +88,9 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
     out.on_box = out.on_object.cwiseMax(-half).cwiseMin(half);
     return out;
   }
-  // Disjoint: the least over the feature pairs, each skipped when the gap between its boxes
-  // cannot beat the best so far (or reach below `beyond`).
+  // Disjoint: the least over the feature pairs, each skipped when a lower bound of its distance
+  // cannot beat the best so far (or reach below `beyond`): the gap between the pair's boxes, and
+  // for a box corner or edge its distance to the triangle's plane (the triangle's edges lie in it).
   double best = INFINITY;  // squared
   const double limit = beyond * beyond;
   auto consider = [&](const Eigen::Vector3d& on_box, const Eigen::Vector3d& on_object) {
@@ -97,28 +98,34 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
     if (d < best) best = d, out.on_box = on_box, out.on_object = on_object;
   };
   auto hopeless = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& low,
-                      const Eigen::Vector3d& high) {
-    return (low - to).cwiseMax(from - high).cwiseMax(0.0).squaredNorm() >= std::min(best, limit);
+                      const Eigen::Vector3d& high, double off_plane) {
+    const double enough = std::min(best, limit);
+    return off_plane * off_plane >= enough || (low - to).cwiseMax(from - high).cwiseMax(0.0).squaredNorm() >= enough;
   };
-  for (const auto& p : v) consider(p.cwiseMax(-half).cwiseMin(half), p);
+  // Signed distances of the box corners to the triangle's plane (0 for a degenerate triangle).
+  const Eigen::Vector3d unit_normal = length > 0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::Zero();
+  const double offset = unit_normal.dot(a);
+  double above[8];
+  Eigen::Vector3d corner[8];
   for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z());
-    if (!hopeless(corner, corner, lo, hi)) consider(corner, closest_point_on_triangle(corner, a, b, c));
+    corner[k] = Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(), k & 4 ? half.z() : -half.z());
+    above[k] = unit_normal.dot(corner[k]) - offset;
   }
-  for (int i = 0; i < 3; ++i) {  // the 4 box edges along axis i
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    for (int s = 0; s < 4; ++s) {
-      Eigen::Vector3d from;
-      from[i] = -half[i];
-      from[j] = s & 1 ? half[j] : -half[j];
-      from[k] = s & 2 ? half[k] : -half[k];
-      Eigen::Vector3d to = from;
-      to[i] = half[i];
-      if (hopeless(from, to, lo, hi)) continue;
+  for (const auto& p : v) consider(p.cwiseMax(-half).cwiseMin(half), p);
+  for (int k = 0; k < 8; ++k)
+    if (!hopeless(corner[k], corner[k], lo, hi, above[k])) consider(corner[k], closest_point_on_triangle(corner[k], a, b, c));
+  for (int i = 0; i < 3; ++i) {  // the 4 box edges along axis i, from corner k to corner k + (1 << i)
+    for (int k = 0; k < 8; ++k) {
+      if (k & (1 << i)) continue;
+      const int l = k | (1 << i);
+      const Eigen::Vector3d& from = corner[k];
+      const Eigen::Vector3d& to = corner[l];
+      const double off_plane = above[k] * above[l] > 0 ? std::min(std::fabs(above[k]), std::fabs(above[l])) : 0.0;
+      if (hopeless(from, to, lo, hi, off_plane)) continue;
       for (int e = 0; e < 3; ++e) {
         const Eigen::Vector3d& p = v[e];
         const Eigen::Vector3d& q = v[(e + 1) % 3];
-        if (hopeless(from, to, p.cwiseMin(q), p.cwiseMax(q))) continue;
+        if (hopeless(from, to, p.cwiseMin(q), p.cwiseMax(q), off_plane)) continue;
         const auto nearest = nearest_on_segments(from, to, p, q);
         consider(nearest.first, nearest.second);
       }
