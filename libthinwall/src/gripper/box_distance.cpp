@@ -18,16 +18,21 @@
 namespace tw::gripper {
 namespace {
 
-// True when one of the 9 edge axes (box edges x triangle edges) of the separating-axis test separates.
-bool separated_by_edge_axes(const Eigen::Vector3d& half, const Eigen::Vector3d v[3]) {
+// True when one of the 9 edge axes (box edges x triangle edges) of the separating-axis test
+// shows a gap wider than `by` (>= 0) between the box and the triangle. Along u_i x e, the
+// triangle's corners project to (e x v)_i: the two ends of e alike, the third corner apart.
+bool separated_by_edge_axes(const Eigen::Vector3d& half, const Eigen::Vector3d v[3], double by) {
   for (int e = 0; e < 3; ++e) {
     const Eigen::Vector3d edge = v[(e + 1) % 3] - v[e];
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d axis = Eigen::Vector3d::Unit(i).cross(edge);
-      const double p0 = axis.dot(v[0]), p1 = axis.dot(v[1]), p2 = axis.dot(v[2]);
-      const double radius = half.dot(axis.cwiseAbs());
-      if (std::min({p0, p1, p2}) > radius || std::max({p0, p1, p2}) < -radius) return true;
-    }
+    const Eigen::Array3d ends = edge.cross(v[e]).array(), third = edge.cross(v[(e + 2) % 3]).array();
+    const Eigen::Array3d magnitude = edge.cwiseAbs().array();
+    const Eigen::Array3d radius(half.y() * magnitude.z() + half.z() * magnitude.y(),
+                                half.z() * magnitude.x() + half.x() * magnitude.z(),
+                                half.x() * magnitude.y() + half.y() * magnitude.x());
+    const Eigen::Array3d squared_axis(edge.y() * edge.y() + edge.z() * edge.z(), edge.z() * edge.z() + edge.x() * edge.x(),
+                                      edge.x() * edge.x() + edge.y() * edge.y());
+    const Eigen::Array3d apart = (ends.min(third) - radius).max(-radius - ends.max(third));
+    if ((apart > 0 && apart * apart > by * by * squared_axis).any()) return true;
   }
   return false;
 }
@@ -82,10 +87,16 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
   const double plane = length > 0 ? (std::fabs(normal.dot(a)) - half.dot(normal.cwiseAbs())) / length : 0.0;
   out.distance = std::max(gap.norm(), plane);
   if (out.distance >= beyond) return out;
-  if (out.distance <= 0 && !separated_by_edge_axes(half, v)) {
+  if (out.distance <= 0 && !separated_by_edge_axes(half, v, 0)) {
     out.distance = 0;
     out.on_object = closest_point_on_triangle(Eigen::Vector3d::Zero(), a, b, c);
     out.on_box = out.on_object.cwiseMax(-half).cwiseMin(half);
+    return out;
+  }
+  // An edge axis's gap beyond `beyond` bounds the distance too (with a margin: faces tied at the
+  // nearest edge are measured).
+  if (std::isfinite(beyond) && separated_by_edge_axes(half, v, beyond * (1 + 1e-9))) {
+    out.distance = beyond;
     return out;
   }
   // Disjoint: the least over the feature pairs, each skipped when a lower bound of its distance
