@@ -237,3 +237,67 @@ TEST(InternalBoxDistance, SeededGridSearchReturnsTheSameDistance) {
   }
   EXPECT_GT(clear, 1000);
 }
+
+namespace {
+
+// The grid search against every face measured (box_triangle_distance, nothing skipped by a bound
+// of the search): the same distance (1e-15 m), and the same face when the nearest one is unique
+// (the second nearest 1e-12 m farther). Boxes of sides 1 mm - 4 cm at random orientations, their
+// centres from inside to 2 cm outside the surface, a hint face that is random, the true nearest
+// or none. Returns how many were clear.
+int compare_with_every_face(const tw::MeshPtr& mesh, int poses, unsigned seed) {
+  tw::gripper::ObjectCollision object(mesh);
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> u(-1, 1), side(0.001, 0.04);
+  const Eigen::Vector3d centre = object.box().center(), extent = object.box().sizes();
+  const int faces = static_cast<int>(mesh->faces.rows());
+  int clear = 0;
+  for (int k = 0; k < poses; ++k) {
+    const Eigen::Vector3d half = 0.5 * Eigen::Vector3d(side(random), side(random), side(random));
+    tw::gripper::Pose placed = tw::gripper::Pose::Identity();
+    placed.linear() = Eigen::Quaterniond(u(random), u(random), u(random), u(random)).normalized().toRotationMatrix();
+    placed.translation() = centre + 0.5 * extent.cwiseProduct(Eigen::Vector3d(u(random), u(random), u(random))) * 1.15;
+    const tw::gripper::Pose to_box = placed.inverse();
+    double nearest = INFINITY, second = INFINITY;
+    int nearest_face = -1;
+    for (int f = 0; f < faces; ++f) {
+      const Eigen::Vector3d a = to_box * Eigen::Vector3d(mesh->vertices.row(mesh->faces(f, 0))),
+                            b = to_box * Eigen::Vector3d(mesh->vertices.row(mesh->faces(f, 1))),
+                            c = to_box * Eigen::Vector3d(mesh->vertices.row(mesh->faces(f, 2)));
+      const double d = tw::gripper::box_triangle_distance(half, a, b, c).distance;
+      if (d < nearest) second = nearest, nearest = d, nearest_face = f;
+      else if (d < second) second = d;
+    }
+    const int hint = k % 3 == 0 ? -1 : k % 3 == 1 ? static_cast<int>((u(random) + 1) * 0.5 * (faces - 1)) : nearest_face;
+    const tw::gripper::BoxNearest ours = object.faces().box_distance(half, placed, hint);
+    EXPECT_NEAR(ours.distance, nearest, 1e-15) << k;
+    if (nearest > 0 && second > nearest + 1e-12) EXPECT_EQ(ours.face, nearest_face) << k;
+    clear += nearest > 0;
+  }
+  return clear;
+}
+
+}  // namespace
+
+// 1500 poses about a built-in capped cylinder (48 x 12, many faces tied by symmetry).
+TEST(InternalBoxDistance, GridSearchMatchesEveryFaceOnACappedCylinder) {
+  const auto mesh = tw::capped_cylinder(0.04, 0.12, 48, 12, "<capped cylinder>");
+  const int clear = compare_with_every_face(mesh, 1500, 23);
+  std::printf("clear %d of 1500\n", clear);
+  EXPECT_GT(clear, 250);
+  EXPECT_LT(clear, 1250);
+}
+
+// 600 poses about the YCB bleach bottle as scanned (4830 faces).
+TEST(InternalBoxDistance, GridSearchMatchesEveryFaceOnTheBleachBottle) {
+  TW_REQUIRE_ASSETS();
+  tw::Vertices vertices;
+  tw::Faces faces;
+  const std::string path = tw_test::asset("objects/ycb_021_bleach_cleanser/nontextured.stl");
+  tw::read_mesh_file(path, 1.0, vertices, faces);
+  const auto mesh = tw::build_mesh(vertices, faces, tw::MeshOptions(), path);
+  const int clear = compare_with_every_face(mesh, 600, 24);
+  std::printf("clear %d of 600\n", clear);
+  EXPECT_GT(clear, 200);
+  EXPECT_LT(clear, 550);
+}
