@@ -2,6 +2,7 @@
 // inside of a sphere and a torus-free closed box, FCL collision of primitives at known gaps, and the
 // distance field's lower bounds against exact distances.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -87,7 +88,8 @@ TEST(InternalGripperCollision, BoxElementGapOverlapAndContainment) {
 // The distance field's bounds (issue 12, speed) never exceed the exact distance: at 3000 random
 // points around a sphere against the brute-force least point-triangle distance, and for a box
 // element at 500 random poses against FCL's distance (tolerance 1e-9 m for both). The bounds are
-// useful too: beyond 2 cm they average more than 0.3 of the distance.
+// useful too: beyond 2 cm they average more than 0.72 of the distance (a Euclidean transform gives
+// 0.79 here, the chessboard one it replaced 0.62).
 TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
   const auto mesh = sphere(0.05, 12, 24);
   tw::gripper::ObjectCollision object(mesh);
@@ -107,7 +109,7 @@ TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
     if (exact > 0.02) far_ratio += bound / exact, ++far;
   }
   ASSERT_GT(far, 100);
-  EXPECT_GT(far_ratio / far, 0.3) << "mean bound / distance beyond 2 cm";
+  EXPECT_GT(far_ratio / far, 0.72) << "mean bound / distance beyond 2 cm";
   tw::gripper::GripperCollision gripper(box_model(Eigen::Vector3d(0.03, 0.01, 0.02), true));
   const auto& element = gripper.elements.front();
   int measured = 0;
@@ -123,4 +125,36 @@ TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
       ASSERT_LE(tw::gripper::element_lower_bound(element, object, placed, enough), exact + 1e-9) << k;
   }
   EXPECT_GT(measured, 300);
+}
+
+// The sphere tree's bounds (issue 12, speed) are tight enough to spare exact distances: a box
+// element 20-40 mm from a sphere is certified beyond the 16 mm near field at 85 % of the poses or
+// more (230 of 254 here; 72 on the chessboard field before), its bounding sphere alone at fewer;
+// every bound stays below the exact distance (tolerance 1e-9 m).
+TEST(InternalGripperCollision, SphereTreeCertifiesElementsBeyondTheNearField) {
+  tw::gripper::ObjectCollision object(sphere(0.05, 12, 24));
+  tw::gripper::GripperCollision gripper(box_model(Eigen::Vector3d(0.03, 0.01, 0.02), true));
+  const auto& element = gripper.elements.front();
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double enough = 0.016;
+  int poses = 0, certified = 0, by_sphere = 0;
+  for (int k = 0; k < 400; ++k) {
+    tw::gripper::Pose placed = tw::gripper::Pose::Identity();
+    placed.linear() = Eigen::Quaterniond(u(random), u(random), u(random), u(random)).normalized().toRotationMatrix();
+    const Eigen::Vector3d direction = Eigen::Vector3d(u(random), u(random), u(random)).normalized();
+    placed.translation() = (0.05 + 0.03 + 0.03 * (k % 40) / 40.0) * direction;
+    const double exact = tw::gripper::element_distance(element, object, placed, nullptr, nullptr, nullptr);
+    if (exact < 0.02 || exact > 0.04) continue;
+    ++poses;
+    const double bound = tw::gripper::element_lower_bound(element, object, placed, enough);
+    ASSERT_LE(bound, exact + 1e-9) << k;
+    certified += bound > enough;
+    by_sphere += object.field().lower_bound(placed * element.centre) - element.radius > enough;
+  }
+  ASSERT_GT(poses, 100);
+  std::printf("of %d poses 20-40 mm away, %d certified beyond %.0f mm by the tree, %d by the bounding sphere\n", poses,
+              certified, 1e3 * enough, by_sphere);
+  EXPECT_GE(certified, 0.85 * poses);
+  EXPECT_LT(by_sphere, certified);
 }

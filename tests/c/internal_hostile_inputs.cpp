@@ -249,7 +249,7 @@ TEST_F(Hostile, UrdfTreesAndNumbersAreValidated) {
 }
 
 // A link metres across (a unit mistake or a hostile URDF) is sampled coarser, not by the hundred
-// million points (fuzz_urdf timeout): each level stays within its budget, and its radius can still
+// million points (fuzz_urdf timeout): the samples stay within their budget, and their radius can still
 // cover the sphere: N discs of radius rho cover the area 4 pi r^2 only if N pi rho^2 >= 4 pi r^2.
 TEST_F(Hostile, HugeGripperLinkSamplingIsBounded) {
   const auto model = tw::gripper::parse_urdf(
@@ -258,10 +258,9 @@ TEST_F(Hostile, HugeGripperLinkSamplingIsBounded) {
       dir.string(), "huge.urdf", tw::gripper::LoadOptions{});
   const tw::gripper::GripperCollision collision(*model);
   ASSERT_EQ(collision.elements.size(), 1u);
-  for (const auto& level : collision.elements[0].samples) {
-    EXPECT_LE(level.points.size(), 200000u);
-    EXPECT_GE(level.radius, std::sqrt(4 * 25.0 / static_cast<double>(level.points.size())));
-  }
+  const auto& samples = collision.elements[0].samples;
+  EXPECT_LE(samples.leaf_count(), 200000u);
+  EXPECT_GE(samples.leaf_radius(), std::sqrt(4 * 25.0 / static_cast<double>(samples.leaf_count())));
 }
 
 // Output: a symlink or a device node at the target is refused, never replaced or written through.

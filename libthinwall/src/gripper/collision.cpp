@@ -25,15 +25,15 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_of(const Vertices& v, const Fac
   return model;
 }
 
-// At most this many sample points per level of a link's surface: a link metres across (a unit
+// At most this many sample points of a link's surface: a link metres across (a unit
 // mistake, or a hostile URDF) is sampled coarser instead of by the hundred million; the sample
 // radius grows with the spacing, so every bound stays conservative.
-constexpr double kMaxSamplesPerLevel = 200000;
+constexpr double kMaxSamples = 200000;
 
 // Points on every face of a surface (each face split into m^2 similar triangles no longer than
 // spacing: every point of a split triangle lies within its longest edge / sqrt(3) of one of its
 // vertices, the circumradius of an acute triangle or half the longest edge otherwise) and that radius. The
-// spacing widens until the count stays within kMaxSamplesPerLevel.
+// spacing widens until the count stays within kMaxSamples.
 void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vector<Eigen::Vector3d>& samples,
                     double& radius) {
   std::vector<double> longest(f.rows());
@@ -45,7 +45,7 @@ void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vect
   for (;;) {
     double count = 0;
     for (Eigen::Index t = 0; t < f.rows(); ++t) count += 0.5 * (splits(t) + 1.0) * (splits(t) + 2.0);
-    if (count <= kMaxSamplesPerLevel || count <= 3.0 * f.rows()) break;
+    if (count <= kMaxSamples || count <= 3.0 * f.rows()) break;
     spacing *= 1.5;
   }
   for (Eigen::Index t = 0; t < f.rows(); ++t) {
@@ -91,15 +91,14 @@ GripperCollision::GripperCollision(const Model& model) {
         for (Eigen::Index i = 0; i < v.rows(); ++i) hull->push_back(v.row(i).transpose() - e.centre);
         e.hull = std::move(hull);
       }
-      for (double spacing : {0.012, 0.006, 0.003}) {
-        CollisionElement::Samples level;
-        sample_surface(v, *g.faces, spacing, level.points, level.radius);
-        // Curved primitives: their tessellation lies inside the surface by less than 0.01 r
-        // (cylinder, 24 sides) or 0.08 r (sphere, 8 rings x 16 sectors); the radius grows by more.
-        if (g.shape == Shape::Cylinder) level.radius += 0.02 * g.size.x();
-        if (g.shape == Shape::Sphere) level.radius += 0.1 * g.size.x();
-        e.samples.push_back(std::move(level));
-      }
+      std::vector<Eigen::Vector3d> samples;
+      double radius = 0;
+      sample_surface(v, *g.faces, 0.003, samples, radius);
+      // Curved primitives: their tessellation lies inside the surface by less than 0.01 r
+      // (cylinder, 24 sides) or 0.08 r (sphere, 8 rings x 16 sectors); the radius grows by more.
+      if (g.shape == Shape::Cylinder) radius += 0.02 * g.size.x();
+      if (g.shape == Shape::Sphere) radius += 0.1 * g.size.x();
+      e.samples = SphereTree(std::move(samples), radius);
       elements.push_back(std::move(e));
     }
   }
@@ -263,17 +262,9 @@ double fcl_element_distance(const CollisionElement& element, const ObjectCollisi
 double element_lower_bound(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                            double enough) {
   const DistanceField& field = object.field();
-  double bound = field.lower_bound(placed * element.centre) - element.radius, coarser = element.radius;
-  for (const auto& level : element.samples) {
-    // Done when the bound suffices, or when a finer level could not gain enough (it gains about
-    // the difference of the radii): the caller measures with FCL then.
-    if (level.points.empty() || bound > enough || bound + coarser - level.radius < enough) break;
-    coarser = level.radius;
-    double nearest = INFINITY;
-    for (const auto& s : level.points) nearest = std::min(nearest, field.lower_bound(placed * s));
-    bound = std::max(bound, nearest - level.radius);
-  }
-  return std::max(bound, 0.0);
+  const double bound = field.lower_bound(placed * element.centre) - element.radius;
+  if (bound > enough) return bound;
+  return std::max({bound, element.samples.lower_bound(field, placed, enough), 0.0});
 }
 
 double distance(const GripperCollision& gripper, const ObjectCollision& object, const Pose& root,

@@ -10,6 +10,7 @@
 #include "gripper/box_distance.hpp"
 #include "gripper/distance_field.hpp"
 #include "gripper/parallel_jaw.hpp"
+#include "gripper/sphere_tree.hpp"
 #include "mesh/mesh.hpp"
 
 namespace tw::gripper {
@@ -26,12 +27,8 @@ struct CollisionElement {
   // A convex mesh element: its vertices relative to centre (else null) and its box's half extents.
   std::shared_ptr<const std::vector<Eigen::Vector3d>> hull;
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
-  // Surface points, element frame, coarse to fine: every surface point lies within radius of one.
-  struct Samples {
-    std::vector<Eigen::Vector3d> points;
-    double radius = 0;
-  };
-  std::vector<Samples> samples;
+  // Surface samples (element frame) in a sphere tree: every surface point lies within its leaves.
+  SphereTree samples;
 };
 
 // FCL objects (OBBRSS BVHs for meshes, primitives as themselves) of every non-ignored link.
@@ -102,7 +99,7 @@ double fcl_element_distance(const CollisionElement& element, const ObjectCollisi
                             Eigen::Vector3d* on_element, Eigen::Vector3d* on_object, int* object_face);
 
 // A lower bound of element_distance from the object's distance field (no FCL query): the field's
-// bound over the element's bounding sphere, then over ever finer samples until one exceeds enough.
+// bound over the element's bounding sphere, then over its sphere tree refined towards enough.
 double element_lower_bound(const CollisionElement& element, const ObjectCollision& object, const Pose& placed,
                            double enough);
 

@@ -1,7 +1,9 @@
 // The field: nodes within kBand spacings of a triangle's box get exact distances (capped at that
-// band: triangles whose grown box misses a node are farther); any surface point's
-// nearest node (at most h sqrt(3)/2 away) is such a node, so a node k chessboard steps from every
-// one of them is at least k h - h sqrt(3)/2 from the surface. A query at p subtracts |p - node|.
+// band: triangles whose grown box misses a node are farther). Any surface point's nearest node (at
+// most h sqrt(3)/2 away) is a surface node, one of exact distance <= h sqrt(3)/2, so a node at
+// Euclidean distance e from every surface node is at least e - h sqrt(3)/2 from the surface; e
+// comes from an exact distance transform (Felzenszwalb and Huttenlocher's lower envelope of
+// parabolas, one axis at a time). A query at p subtracts |p - node|.
 #include "gripper/distance_field.hpp"
 
 #include <algorithm>
@@ -10,6 +12,34 @@
 namespace tw::gripper {
 namespace {
 constexpr int kBand = 3;  // nodes
+
+// In place along n values `stride` apart: f_q becomes min_p (q - p)^2 + f_p (infinite: no source).
+void squared_distance_transform(double* f, size_t stride, int n) {
+  thread_local std::vector<double> in, boundary;
+  thread_local std::vector<int> apex;  // the parabolas of the lower envelope, left to right
+  in.resize(size_t(n));
+  apex.clear();
+  boundary.clear();
+  for (int q = 0; q < n; ++q) {
+    in[q] = f[size_t(q) * stride];
+    if (!std::isfinite(in[q])) continue;
+    double s = -INFINITY;  // where parabola q starts to lie below the envelope's last
+    while (!apex.empty()) {
+      const int p = apex.back();
+      s = ((in[q] + double(q) * q) - (in[p] + double(p) * p)) / (2.0 * (q - p));
+      if (s > boundary.back()) break;
+      apex.pop_back();
+      boundary.pop_back();
+      s = -INFINITY;
+    }
+    apex.push_back(q);
+    boundary.push_back(s);
+  }
+  for (int q = 0, k = 0; q < n && !apex.empty(); ++q) {
+    while (k + 1 < int(apex.size()) && boundary[k + 1] < q) ++k;
+    f[size_t(q) * stride] = double(q - apex[k]) * (q - apex[k]) + in[apex[k]];
+  }
+}
 }  // namespace
 
 Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -44,7 +74,7 @@ DistanceField::DistanceField(const Mesh& mesh, double spacing, double padding) :
   n_ = ((box_.sizes().array() + 2 * padding) / h_).ceil().cast<int>() + 1;
   const size_t nodes = size_t(n_.x()) * n_.y() * n_.z();
   auto index = [&](int i, int j, int k) { return (size_t(k) * n_.y() + j) * n_.x() + i; };
-  // Exact distances next to the surface; steps (chessboard distance in nodes) elsewhere.
+  // Exact distances next to the surface.
   std::vector<double> exact(nodes, INFINITY);
   for (Eigen::Index t = 0; t < mesh.faces.rows(); ++t) {
     const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(t, 0)), b = mesh.vertices.row(mesh.faces(t, 1)),
@@ -59,32 +89,21 @@ DistanceField::DistanceField(const Mesh& mesh, double spacing, double padding) :
           d = std::min(d, point_triangle_distance(origin_ + h_ * Eigen::Vector3d(i, j, k), a, b, c));
         }
   }
-  std::vector<int> steps(nodes, 0);
-  const int far = n_.maxCoeff();
-  for (size_t v = 0; v < nodes; ++v) steps[v] = std::isfinite(exact[v]) ? 0 : far;
-  for (int pass = 0; pass < 2; ++pass) {  // forward then backward raster sweep over the 26 neighbours
-    const int s = pass == 0 ? 1 : -1;
-    for (int kk = 0; kk < n_.z(); ++kk)
-      for (int jj = 0; jj < n_.y(); ++jj)
-        for (int ii = 0; ii < n_.x(); ++ii) {
-          const int i = s > 0 ? ii : n_.x() - 1 - ii, j = s > 0 ? jj : n_.y() - 1 - jj, k = s > 0 ? kk : n_.z() - 1 - kk;
-          int& here = steps[index(i, j, k)];
-          for (int dk = -1; dk <= 1; ++dk)
-            for (int dj = -1; dj <= 1; ++dj)
-              for (int di = -1; di <= 1; ++di) {
-                const int ni = i + di, nj = j + dj, nk = k + dk;
-                if (ni < 0 || nj < 0 || nk < 0 || ni >= n_.x() || nj >= n_.y() || nk >= n_.z()) continue;
-                here = std::min(here, steps[index(ni, nj, nk)] + 1);
-              }
-        }
+  // Squared distances (in node spacings) to the nearest surface node, one axis at a time.
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * h_;
+  std::vector<double> squared(nodes);
+  for (size_t v = 0; v < nodes; ++v) squared[v] = exact[v] <= half_diagonal ? 0.0 : INFINITY;
+  const size_t stride[3] = {1, size_t(n_.x()), size_t(n_.x()) * n_.y()};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    for (int j = 0; j < n_[b]; ++j)
+      for (int i = 0; i < n_[a]; ++i)
+        squared_distance_transform(&squared[size_t(i) * stride[a] + size_t(j) * stride[b]], stride[axis], n_[axis]);
   }
   bound_.resize(nodes);
-  const double half_diagonal = 0.5 * std::sqrt(3.0) * h_;
-  // A touched node's exact value covers the triangles that touched it; the others are farther
-  // than the band.
   const double band = kBand * h_;
   for (size_t v = 0; v < nodes; ++v) {
-    const double bound = std::isfinite(exact[v]) ? std::min(exact[v], band) : std::max(band, steps[v] * h_ - half_diagonal);
+    const double bound = std::max(std::min(exact[v], band), h_ * std::sqrt(squared[v]) - half_diagonal);
     float rounded = static_cast<float>(bound);  // floats halve the field (cache); rounded down, still a bound
     if (rounded > bound) rounded = std::nextafter(rounded, -INFINITY);
     bound_[v] = rounded;

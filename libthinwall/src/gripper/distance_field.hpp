@@ -1,5 +1,5 @@
 // Certified lower bounds of the distance to an object's surface (issue 12, speed): exact
-// point-triangle distances on the grid nodes next to the surface, a chessboard distance transform
+// point-triangle distances on the grid nodes next to the surface, a Euclidean distance transform
 // beyond them. Conservative advancement steps on these bounds and measures exactly only near contact.
 #pragma once
 #include <vector>
