@@ -268,7 +268,8 @@ class HandPlanOptions(_Struct):
                 ("palm_contact", c_int), ("min_contacts", c_int32), ("friction", c_double),
                 ("cone_edges", c_int32), ("epsilon_weight", c_double), ("top", c_int32),
                 ("nms_distance", c_double), ("nms_angle_deg", c_double), ("shortlist", c_int32),
-                ("seed", c_uint64), ("threads", c_int), ("ground", c_int)]
+                ("seed", c_uint64), ("threads", c_int), ("ground", c_int),
+                ("closure_first", c_int)]
 
 
 PLUGIN_FOUND_FN = ctypes.CFUNCTYPE(c_int, c_void_p, c_char_p, POINTER(PluginInfo), c_char_p)

@@ -237,10 +237,11 @@ _COUNTS = ("approaches", "rolls", "spreads", "depths", "min_contacts", "cone_edg
 
 def plan_hand(smap, hand: Hand, model=None, force=10.0, friction=0.5, epsilon_weight=0.0,
               palm_contact=False, seed=1, ground=True, nms_angle_deg=30.0, progress=False,
-              forces="equal", mass=0.2, **options) -> HandGrasps:
+              forces="equal", mass=0.2, closure_first=True, **options) -> HandGrasps:
     """Hand grasps on a stiffness map, best first: sampled approaches x rolls x spreads x
     depths, each closed, collision-checked and scored (S_G with u = C f from ``model``'s
-    coupling, default :func:`model_of` the map; Ferrari-Canny epsilon with ``friction``).
+    coupling, default :func:`model_of` the map; Ferrari-Canny epsilon with ``friction``);
+    with ``closure_first`` the force-closed grasps (epsilon > 0) come before the others.
     ``forces="least"`` adds to each grasp the least forces holding ``mass`` (kg) inside the
     friction cones and their deformation (:attr:`HandGrasp.least_forces`; the ranking stays on
     the equal normal forces F_G). Other keywords: approaches, rolls, spreads, depths, clearance,
@@ -265,6 +266,7 @@ def plan_hand(smap, hand: Hand, model=None, force=10.0, friction=0.5, epsilon_we
     struct.palm_contact = 1 if palm_contact else 0
     struct.seed = int(seed)
     struct.ground = 1 if ground else 0
+    struct.closure_first = 1 if closure_first else 0
     struct.nms_angle_deg = float(nms_angle_deg)
     out = c_void_p()
     with Progress(progress) as callback:

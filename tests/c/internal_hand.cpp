@@ -3,6 +3,7 @@
 // solves, mutual influence of three contacts, and Ferrari-Canny epsilon.
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -310,4 +311,52 @@ TEST(FerrariCanny, ZeroWhenNotForceClosedPositiveGrowingWithFrictionAndInvariant
   }
   space.friction = 0.5;
   EXPECT_EQ(tw::grasp::ferrari_canny(cap_points, cap_normals, space), 0.0);
+}
+
+// The force test that spares qhull (a force-closed grasp needs forces that positively span
+// space): false for contacts on one half of a sphere and for frictionless contacts in a plane,
+// true for three at 120 degrees with friction; on 2000 random contact sets it never says true
+// where a direction with every force on its positive side exists (found among 4000 random ones),
+// and it says false on most of those it calls false by such a found direction too.
+TEST(FerrariCanny, ForcesSpanSpaceOnlyWhenNoPlaneHoldsThemOnOneSide) {
+  tw::grasp::WrenchSpace space;
+  space.torque_scale = 0.05;
+  auto spans = [&](const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals) {
+    return tw::grasp::forces_span_space(tw::grasp::contact_wrenches(points, normals, space));
+  };
+  std::vector<Eigen::Vector3d> ring_points, ring_normals, cap_points, cap_normals;
+  for (int i = 0; i < 3; ++i) {
+    const double a = 2 * M_PI * i / 3;
+    ring_points.emplace_back(0.03 * std::cos(a), 0.03 * std::sin(a), 0.0);
+    ring_normals.emplace_back(std::cos(a), std::sin(a), 0.0);
+    const Eigen::Vector3d n(0.6 * std::cos(a), 0.6 * std::sin(a), 0.8);
+    cap_points.push_back(0.03 * n);
+    cap_normals.push_back(n);
+  }
+  EXPECT_TRUE(spans(ring_points, ring_normals));
+  EXPECT_FALSE(spans(cap_points, cap_normals));
+  space.friction = 0;
+  EXPECT_FALSE(spans(ring_points, ring_normals));
+  space.friction = 0.5;
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal;
+  auto direction = [&] { return Eigen::Vector3d(normal(random), normal(random), normal(random)).normalized(); };
+  int open = 0, confirmed = 0;
+  for (int k = 0; k < 2000; ++k) {
+    std::vector<Eigen::Vector3d> points, normals;
+    for (int i = 0; i < 3; ++i) {
+      normals.push_back(direction());
+      points.push_back(0.03 * normals.back());
+    }
+    const auto w = tw::grasp::contact_wrenches(points, normals, space);
+    bool one_side = false;
+    for (int d = 0; d < 4000 && !one_side; ++d) one_side = ((direction().transpose() * w.topRows<3>()).array() > 1e-9).all();
+    const bool span = tw::grasp::forces_span_space(w);
+    ASSERT_FALSE(span && one_side) << k;
+    open += !span;
+    confirmed += !span && one_side;
+  }
+  std::printf("%d of 2000 random sets do not span, %d of them confirmed by a random direction\n", open, confirmed);
+  EXPECT_GT(open, 200);
+  EXPECT_GT(confirmed, 0.9 * open);
 }

@@ -61,6 +61,7 @@ void expect_equal(const tw::grasp::HandPlanOptions& from_c, const tw::grasp::Han
   EXPECT_FIELD(palm_contact); EXPECT_FIELD(min_contacts); EXPECT_FIELD(friction); EXPECT_FIELD(cone_edges);
   EXPECT_FIELD(epsilon_weight); EXPECT_FIELD(top); EXPECT_FIELD(nms_distance); EXPECT_FIELD(nms_angle_deg);
   EXPECT_FIELD(shortlist); EXPECT_FIELD(seed); EXPECT_FIELD(threads); EXPECT_FIELD(ground);
+  EXPECT_FIELD(closure_first);
   expect_equal(from_c.scores, room.scores);
 }
 

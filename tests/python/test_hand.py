@@ -130,6 +130,25 @@ def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barre
 
 
 @needs_assets
+def test_force_closed_grasps_rank_first_unless_asked_otherwise(barrett, cup_map):
+    """By default every force-closed grasp (epsilon > 0) comes before every open one, each group
+    by S_G; with closure_first=False the order is by S_G alone (and here puts open grasps on top)."""
+    sampling = dict(approaches=16, rolls=4, spreads=3, depths=1, top=10)
+    closed_first = thinwall.plan(cup_map, barrett, **sampling)
+    by_score = thinwall.plan(cup_map, barrett, closure_first=False, **sampling)
+    print("closure first:", [(round(g.S_G, 3), round(g.epsilon, 4)) for g in closed_first])
+    print("S_G alone:    ", [(round(g.S_G, 3), round(g.epsilon, 4)) for g in by_score])
+    closed = [g.epsilon > 0 for g in closed_first]
+    assert closed[0] and closed == sorted(closed, reverse=True)
+    for group in (True, False):
+        scores = [g.S_G for g in closed_first if (g.epsilon > 0) == group]
+        assert scores == sorted(scores, reverse=True)
+    assert [g.S_G for g in by_score] == sorted((g.S_G for g in by_score), reverse=True)
+    assert by_score[0].epsilon == 0
+    assert closed_first.provenance["options"]["closure_first"] and not by_score.provenance["options"]["closure_first"]
+
+
+@needs_assets
 def test_palm_contact_power_grasp_only_when_the_option_allows_it(barrett):
     """A thin rod (10 mm radius) approached side-on: at the first touch (the back-off the option
     adds) the open fingers straddle it and the palm lies on it; the closed grasp keeps three finger
@@ -199,6 +218,10 @@ def test_barrett_on_the_bleach_bottle_through_the_cli(barrett, tmp_path):
     assert png.stat().st_size > 10000
     grasps = [thinwall.hand._grasp(r) for r in data["grasps"]]
     check_grasps(grasps, barrett, smap.mesh, 3)
+    assert data["provenance"]["options"]["closure_first"] is True
+    assert main(["rank", str(path), "--gripper", str(BARRETT), "--gripper-config", str(CONFIG), "--top", "3",
+                 "--approaches", "6", "--any-closure", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["provenance"]["options"]["closure_first"] is False
 
 
 def test_contact_deformation_is_linear_in_the_forces(cup_map):

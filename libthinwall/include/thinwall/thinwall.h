@@ -805,6 +805,7 @@ typedef struct tw_hand_plan_options {
   uint64_t seed;            /* phases of the sampling; 1 */
   int threads;              /* 0 = all cores */
   int ground;               /* 1: the hand may not reach below the object's lowest point; 1 */
+  int closure_first;        /* 1: force-closed grasps (epsilon > 0) rank before the others; 1 */
 } tw_hand_plan_options;
 
 /* Fill hand plan options with the defaults above. */

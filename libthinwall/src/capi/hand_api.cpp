@@ -107,6 +107,7 @@ void hand_plan_fields(COptions& c, RoomOptions& r, Field&& field) {
   field(c.cone_edges, r.cone_edges), field(c.epsilon_weight, r.epsilon_weight), field(c.top, r.top);
   field(c.nms_distance, r.nms_distance), field(c.nms_angle_deg, r.nms_angle_deg), field(c.shortlist, r.shortlist);
   field(c.seed, r.seed), field(c.threads, r.threads), field(c.ground, r.ground);
+  field(c.closure_first, r.closure_first);
 }
 
 // Assigns a value across the C/room type boundary (int <-> bool, int32_t <-> int).

@@ -46,12 +46,28 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eige
   return w;
 }
 
+bool forces_span_space(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches) {
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> forces = wrenches.topRows<3>();
+  if (forces.cols() < 4 || Eigen::FullPivLU<Eigen::MatrixXd>(forces).rank() < 3) return false;
+  // Otherwise every y with y . f >= 0 for all forces lies in a pointed cone, whose edges are
+  // perpendicular to two of the forces: no such edge, no such y.
+  const double longest = forces.colwise().norm().maxCoeff();
+  for (Eigen::Index a = 0; a < forces.cols(); ++a)
+    for (Eigen::Index b = a + 1; b < forces.cols(); ++b) {
+      const Eigen::Vector3d y = forces.col(a).cross(forces.col(b));
+      const double slack = 1e-12 * y.norm() * longest;
+      const Eigen::RowVectorXd side = y.transpose() * forces;
+      if (y.norm() > 0 && ((side.array() >= -slack).all() || (side.array() <= slack).all())) return false;
+    }
+  return true;
+}
+
 double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
                      const WrenchSpace& space) {
   if (!(space.torque_scale > 0) || space.edges < 3 || !(space.friction >= 0))
     throw Error(Status::invalid_argument, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
   Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(points, normals, space);
-  if (w.cols() < 7) return 0.0;
+  if (w.cols() < 7 || !forces_span_space(w)) return 0.0;  // the force test spares qhull most open grasps
   // Fewer than six independent directions: some wrench cannot be resisted.
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(w);
   if (svd.rank() < 6 || svd.singularValues()(5) < 1e-9 * svd.singularValues()(0)) return 0.0;

@@ -25,6 +25,10 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eige
                                                           const std::vector<Eigen::Vector3d>& normals,
                                                           const WrenchSpace& space);
 
+// True when the wrenches' forces positively span space (no plane through the origin has them all on
+// one side): a force-closed grasp needs it.
+bool forces_span_space(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches);
+
 // Epsilon of those contacts; 0 when the wrenches span fewer than six dimensions or the origin is
 // not strictly inside their hull.
 double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,

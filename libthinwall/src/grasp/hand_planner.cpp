@@ -61,14 +61,28 @@ int32_t main_vertex(const SurfacePoint& p) {
   return p.vertices[k];
 }
 
-// Per-contact S_n and S_c, S_h at the grasp centre, S_d from the given largest deformation, and
-// epsilon when asked (or when the ranking key needs it; else it stays 0).
-void score(const Context& c, HandGrasp& g, double largest, bool epsilon) {
+// Ferrari-Canny epsilon of the grasp's contacts.
+double epsilon_of(const Context& c, const HandGrasp& g) {
+  std::vector<Eigen::Vector3d> points, normals;
+  for (const auto& contact : g.contacts) {
+    points.push_back(contact.surface.point);
+    normals.push_back(contact.surface.normal);
+  }
+  WrenchSpace space;
+  space.friction = c.o.friction;
+  space.edges = c.o.cone_edges;
+  space.centre = c.centroid;
+  space.torque_scale = c.radius;
+  return ferrari_canny(points, normals, space);
+}
+
+// Per-contact S_n and S_c, S_h at the grasp centre, S_d from the given largest deformation; the
+// ranking key (its epsilon already set when epsilon_weight > 0).
+void score(const Context& c, HandGrasp& g, double largest) {
   const auto& so = c.o.scores;
   g.S_n = g.S_c = 1;
   g.S_n_contact.clear();
   g.S_c_contact.clear();
-  std::vector<Eigen::Vector3d> points, normals;
   g.centre.setZero();
   for (const auto& contact : g.contacts) {
     const int32_t v = main_vertex(contact.surface);
@@ -76,21 +90,11 @@ void score(const Context& c, HandGrasp& g, double largest, bool epsilon) {
     g.S_c_contact.push_back(score::curvature_score(c.features.quadric[v], so));
     g.S_n *= g.S_n_contact.back();
     g.S_c *= g.S_c_contact.back();
-    points.push_back(contact.surface.point);
-    normals.push_back(contact.surface.normal);
     g.centre += contact.surface.point / g.contacts.size();
   }
   g.S_h = score::height_score(g.centre.dot(c.up), c.h_min, c.h_max, so);
   g.S_d = score::deformation_score(largest, so);
   g.S_G = g.S_d * g.S_n * g.S_c * g.S_h;
-  g.key = g.S_G;
-  if (!epsilon && c.o.epsilon_weight <= 0) return;
-  WrenchSpace space;
-  space.friction = c.o.friction;
-  space.edges = c.o.cone_edges;
-  space.centre = c.centroid;
-  space.torque_scale = c.radius;
-  g.epsilon = ferrari_canny(points, normals, space);
   g.key = c.o.epsilon_weight > 0 ? g.S_G * std::pow(g.epsilon, c.o.epsilon_weight) : g.S_G;
 }
 
@@ -198,7 +202,8 @@ bool evaluate(const Context& c, const Candidate& k, double touch, HandGrasp& g, 
   g.drives = closure.drives;
   g.values = closure.values;
   g.contacts = std::move(closure.contacts);
-  score(c, g, own_block_deformation(c, g), false);  // epsilon only for the shortlist
+  if (c.o.epsilon_weight > 0) g.epsilon = epsilon_of(c, g);  // else only for the shortlist
+  score(c, g, own_block_deformation(c, g));
   g.estimate = g.S_G;
   ++stats.scored;
   return true;
@@ -219,8 +224,27 @@ std::vector<size_t> suppress(const std::vector<HandGrasp>& sorted, const HandPla
   return suppress_non_maxima(pointers, o.nms_distance, o.nms_angle_deg, top);
 }
 
-void sort_by_key(std::vector<HandGrasp>& grasps) {
-  std::stable_sort(grasps.begin(), grasps.end(), [](const HandGrasp& a, const HandGrasp& b) { return a.key > b.key; });
+// Best key first; with closure_first, force-closed grasps (epsilon > 0) before the others.
+void sort_by_key(std::vector<HandGrasp>& grasps, bool closure_first = false) {
+  std::stable_sort(grasps.begin(), grasps.end(), [closure_first](const HandGrasp& a, const HandGrasp& b) {
+    if (closure_first && (a.epsilon > 0) != (b.epsilon > 0)) return a.epsilon > 0;
+    return a.key > b.key;
+  });
+}
+
+// Indices of the candidates (sorted best first) for the full coupling, their epsilon set: the best
+// `count` after suppression; with closure_first, force-closed ones first, looked for among up to
+// four times as many (the rest filling up in order).
+std::vector<size_t> shortlist(const Context& c, std::vector<HandGrasp>& sorted, int32_t count) {
+  const auto order = suppress(sorted, c.o, c.o.closure_first ? 4 * count : count);
+  std::vector<size_t> closed, open;
+  for (size_t i : order) {
+    if (closed.size() >= size_t(count)) break;
+    if (c.o.epsilon_weight <= 0) sorted[i].epsilon = epsilon_of(c, sorted[i]);
+    (!c.o.closure_first || sorted[i].epsilon > 0 ? closed : open).push_back(i);
+  }
+  for (size_t i = 0; i < open.size() && closed.size() < size_t(count); ++i) closed.push_back(open[i]);
+  return closed;
 }
 
 }  // namespace
@@ -308,7 +332,7 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   set.shortlist = o.shortlist > 0 ? o.shortlist : std::max(30, 3 * top);
   std::vector<HandGrasp> coupled;
   std::vector<std::vector<SurfacePoint>> sets;
-  for (size_t i : suppress(scored, o, set.shortlist)) {
+  for (size_t i : shortlist(c, scored, set.shortlist)) {
     std::vector<SurfacePoint> points;
     for (const auto& contact : scored[i].contacts) points.push_back(contact.surface);
     if (!onto_model_vertices(model, points)) continue;  // a contact with no model vertex beneath
@@ -319,10 +343,10 @@ HandGraspSet plan_hand(const fem::Model& model, const fem::StiffnessMap& map, co
   for (size_t i = 0; i < coupled.size(); ++i) {
     HandGrasp& g = coupled[i];
     g.deformation = deform(std::move(compliances[i]), sets[i], equal_normal_forces(sets[i], o.scores.force));
-    score(c, g, g.deformation.largest, true);
+    score(c, g, g.deformation.largest);
     ++set.stats.coupled;
   }
-  sort_by_key(coupled);
+  sort_by_key(coupled, o.closure_first);
   for (size_t i : suppress(coupled, o, o.top)) set.grasps.push_back(std::move(coupled[i]));
 
   report_progress(progress, user, 1.0, "hand: done");

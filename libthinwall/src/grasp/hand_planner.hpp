@@ -36,6 +36,7 @@ struct HandPlanOptions {
   uint64_t seed = 1;
   int threads = 0;                // 0 = all cores
   bool ground = true;             // the hand may not reach below the object's lowest point
+  bool closure_first = true;      // force-closed grasps (epsilon > 0) rank before the others
 };
 
 // One hand grasp.

@@ -187,7 +187,8 @@ json::Json hand_plan_provenance(const fem::Model& model, const gripper::Hand& ha
                   {"palm_contact", o.palm_contact}, {"min_contacts", o.min_contacts}, {"friction", o.friction},
                   {"cone_edges", o.cone_edges}, {"epsilon_weight", o.epsilon_weight}, {"top", o.top},
                   {"nms_distance", o.nms_distance}, {"nms_angle_deg", o.nms_angle_deg}, {"shortlist", set.shortlist},
-                  {"seed", o.seed}, {"ground", o.ground}, {"force", o.scores.force}, {"forces", "equal_normal"}};
+                  {"seed", o.seed}, {"ground", o.ground}, {"closure_first", o.closure_first},
+                  {"force", o.scores.force}, {"forces", "equal_normal"}};
   p["poses"] = set.stats.poses;
   p["rejected_start"] = set.stats.rejected_start;
   p["rejected_contacts"] = set.stats.rejected_contacts;

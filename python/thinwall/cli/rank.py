@@ -38,6 +38,7 @@ def rank_gripper(args, smap, keywords):
                          nms_distance=parse_quantity(args.nms_distance, "length"),
                          nms_angle_deg=args.nms_angle, friction=args.friction,
                          epsilon_weight=args.epsilon_weight, palm_contact=args.palm_contact,
+                         closure_first=not args.any_closure,
                          forces=args.forces, mass=args.mass, **keywords)
     args.loaded_gripper = gripper
     return plan(smap, gripper, contact=args.contact, top=args.top, approaches=args.approaches,
@@ -91,6 +92,9 @@ def add_arguments(parser) -> None:
                         help="hands: rank by S_G * epsilon^w (default 0: S_G alone)")
     parser.add_argument("--palm-contact", action="store_true",
                         help="hands: the palm may touch too (a power grasp)")
+    parser.add_argument("--any-closure", action="store_true",
+                        help="hands: rank force-closed and open grasps together (default: the "
+                             "force-closed ones, epsilon > 0, first)")
     parser.add_argument("--forces", choices=("equal", "least"), default="equal",
                         help="hands: 'least' adds the least forces holding --mass inside the "
                              "friction cones (LP, scipy) and their deformation to each grasp "
