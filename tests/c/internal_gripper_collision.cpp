@@ -128,7 +128,7 @@ TEST(InternalGripperCollision, DistanceFieldBoundsNeverExceedTheExactDistance) {
 }
 
 // The sphere tree's bounds (issue 12, speed) are tight enough to spare exact distances: a box
-// element 20-40 mm from a sphere is certified beyond the 16 mm near field at 85 % of the poses or
+// element 20-40 mm from a sphere is certified beyond 16 mm at 85 % of the poses or
 // more (230 of 254 here; 72 on the chessboard field before), its bounding sphere alone at fewer;
 // every bound stays below the exact distance (tolerance 1e-9 m).
 TEST(InternalGripperCollision, SphereTreeCertifiesElementsBeyondTheNearField) {

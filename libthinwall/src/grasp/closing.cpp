@@ -75,7 +75,7 @@ std::vector<Moving> moving_elements(const gripper::Hand& hand, const gripper::Fi
 
 }  // namespace
 
-double near_field(const ClosingOptions& options) { return 32 * options.tolerance; }
+double near_field(const ClosingOptions& options) { return 8 * options.tolerance; }
 
 double closing_rate(double gap, const Eigen::Vector3d& on_element, const Eigen::Vector3d& on_object,
                     const Eigen::Vector3d& motion) {

@@ -43,8 +43,8 @@ struct ClosingOptions {
   int max_steps = 200;      // advancement steps per finger
 };
 
-// Elements whose distance-field bound exceeds this (32 tolerances) advance on the bound alone;
-// nearer ones are measured with FCL (Newton steps: near_advance).
+// Elements whose distance-field bound exceeds this (8 tolerances) advance on the bound alone;
+// nearer ones are measured exactly (Newton steps: near_advance).
 double near_field(const ClosingOptions& options);
 
 // How fast the gap between an element and the object closes per unit drive (or translation): the
