@@ -133,13 +133,25 @@ def test_barrett_on_a_cup_three_finger_contacts_and_same_seed_same_ranking(barre
 def test_force_closed_grasps_rank_first_unless_asked_otherwise(barrett, cup_map):
     """By default every force-closed grasp (epsilon > 0) comes before every open one, each group
     by S_G; with closure_first=False the order is by S_G alone (and here puts open grasps on top)."""
-    sampling = dict(approaches=16, rolls=4, spreads=3, depths=1, top=10)
+    sampling = dict(top=10)  # the default sampling
     closed_first = thinwall.plan(cup_map, barrett, **sampling)
     by_score = thinwall.plan(cup_map, barrett, closure_first=False, **sampling)
     print("closure first:", [(round(g.S_G, 3), round(g.epsilon, 4)) for g in closed_first])
     print("S_G alone:    ", [(round(g.S_G, 3), round(g.epsilon, 4)) for g in by_score])
     closed = [g.epsilon > 0 for g in closed_first]
     assert closed[0] and closed == sorted(closed, reverse=True)
+    # Each grasp's epsilon against a hull of its wrenches computed here (an origin on the hull's
+    # boundary, as open grasps often have, is 0, not qhull's roundoff of 1e-17).
+    vertices, areas = np.asarray(cup_map.mesh.vertices), np.asarray(cup_map.mesh.areas)
+    centroid = areas @ vertices / areas.sum()
+    radius = np.linalg.norm(vertices - centroid, axis=1).max()
+    for g in list(closed_first) + list(by_score):
+        w = wrenches([c["point"] for c in g.contacts], [c["normal"] for c in g.contacts], 0.5, 8, centroid, radius)
+        expected = 0.0
+        if np.linalg.matrix_rank(w, tol=1e-9) == 6:
+            expected = max(0.0, float(np.min(-ConvexHull(w, qhull_options="Qt").equations[:, -1])))
+        assert g.epsilon == 0 or g.epsilon > 1e-12, g.epsilon
+        assert abs(g.epsilon - expected) < 1e-9, (g.epsilon, expected)
     for group in (True, False):
         scores = [g.S_G for g in closed_first if (g.epsilon > 0) == group]
         assert scores == sorted(scores, reverse=True)

@@ -15,6 +15,9 @@ extern "C" {
 #include "base/error.hpp"
 
 namespace tw::grasp {
+namespace {
+constexpr double kEpsilonRoundoff = 1e-12;
+}  // namespace
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eigen::Vector3d>& points,
                                                           const std::vector<Eigen::Vector3d>& normals,
@@ -94,7 +97,8 @@ double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vect
   std::free(messages);
   if (code == qh_ERRsingular) return 0.0;  // the wrenches lie in a hyperplane: no ball around the origin
   if (code != 0) throw Error(Status::internal, "ferrari_canny: qhull failed: " + message.substr(0, 300));
-  return epsilon > 0 ? epsilon : 0.0;
+  // An origin on the hull's boundary comes out of qhull as ~1e-17 (the wrenches are of order 1).
+  return epsilon > kEpsilonRoundoff ? epsilon : 0.0;
 }
 
 }  // namespace tw::grasp
