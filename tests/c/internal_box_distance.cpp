@@ -15,6 +15,15 @@
 
 namespace {
 
+// The YCB bleach bottle as scanned (no remeshing); the caller checks that the assets are there.
+tw::MeshPtr bleach_bottle() {
+  tw::Vertices vertices;
+  tw::Faces faces;
+  const std::string path = tw_test::asset("objects/ycb_021_bleach_cleanser/nontextured.stl");
+  tw::read_mesh_file(path, 1.0, vertices, faces);
+  return tw::build_mesh(vertices, faces, tw::MeshOptions(), path);
+}
+
 struct Counts {
   int clear = 0, overlapping = 0, touching = 0;
 };
@@ -110,11 +119,7 @@ TEST(InternalBoxDistance, MatchesFclOnACappedCylinder) {
 // 2000 poses about the YCB bleach bottle as scanned (no remeshing).
 TEST(InternalBoxDistance, MatchesFclOnTheBleachBottle) {
   TW_REQUIRE_ASSETS();
-  tw::Vertices vertices;
-  tw::Faces faces;
-  const std::string path = tw_test::asset("objects/ycb_021_bleach_cleanser/nontextured.stl");
-  tw::read_mesh_file(path, 1.0, vertices, faces);
-  const auto mesh = tw::build_mesh(vertices, faces, tw::MeshOptions(), path);
+  const auto mesh = bleach_bottle();
   const Counts counts = compare_with_fcl(mesh, 2000, 12);
   std::printf("%lld faces: clear %d, overlapping %d, touching %d\n", static_cast<long long>(mesh->faces.rows()),
               counts.clear, counts.overlapping, counts.touching);
@@ -291,11 +296,7 @@ TEST(InternalBoxDistance, GridSearchMatchesEveryFaceOnACappedCylinder) {
 // 600 poses about the YCB bleach bottle as scanned (4830 faces).
 TEST(InternalBoxDistance, GridSearchMatchesEveryFaceOnTheBleachBottle) {
   TW_REQUIRE_ASSETS();
-  tw::Vertices vertices;
-  tw::Faces faces;
-  const std::string path = tw_test::asset("objects/ycb_021_bleach_cleanser/nontextured.stl");
-  tw::read_mesh_file(path, 1.0, vertices, faces);
-  const auto mesh = tw::build_mesh(vertices, faces, tw::MeshOptions(), path);
+  const auto mesh = bleach_bottle();
   const int clear = compare_with_every_face(mesh, 600, 24);
   std::printf("clear %d of 600\n", clear);
   EXPECT_GT(clear, 200);
