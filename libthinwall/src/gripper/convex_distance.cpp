@@ -89,6 +89,22 @@ bool is_convex(const Vertices& v, const Faces& f) {
 BoxNearest hull_triangle_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& a,
                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
   const Eigen::Vector3d corner[3] = {a, b, c};
+  BoxNearest out;
+  // The triangle's plane first (one pass over the points): a gap beyond `beyond` between it and
+  // the hull bounds the distance (with a margin: faces tied at the nearest point are measured).
+  const Eigen::Vector3d normal = (b - a).cross(c - a);
+  if (std::isfinite(beyond) && normal.squaredNorm() > 0) {
+    double low = INFINITY, high = -INFINITY;
+    for (const auto& p : points) {
+      const double height = normal.dot(p);
+      low = std::min(low, height), high = std::max(high, height);
+    }
+    const double at = normal.dot(a);
+    if (std::max(low - at, at - high) > beyond * (1 + 1e-9) * normal.norm()) {
+      out.distance = beyond;
+      return out;
+    }
+  }
   auto support = [&](const Eigen::Vector3d& d) {  // the vertex of hull - triangle farthest along d
     Vertex s;
     double far = -INFINITY;
@@ -100,7 +116,6 @@ BoxNearest hull_triangle_distance(const std::vector<Eigen::Vector3d>& points, co
     s.w = s.on_hull - s.on_triangle;
     return s;
   };
-  BoxNearest out;
   Simplex simplex;
   simplex.vertex[simplex.size++] = support(a - points.front());
   Eigen::Vector3d v = simplex.vertex[0].w;
