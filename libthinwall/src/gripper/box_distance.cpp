@@ -126,8 +126,11 @@ BoxNearest box_triangle_distance(const Eigen::Vector3d& half, const Eigen::Vecto
   };
   auto hopeless = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& low,
                       const Eigen::Vector3d& high, double off_plane) {
+    // The plane's bound with a margin against the best so far: pairs tied with it (a box face
+    // parallel to the triangle) are measured, as by the boxes' gap alone.
     const double enough = std::min(best, limit);
-    return off_plane * off_plane >= enough || (low - to).cwiseMax(from - high).cwiseMax(0.0).squaredNorm() >= enough;
+    return off_plane * off_plane >= std::min(best * (1 + 1e-9), limit) ||
+           (low - to).cwiseMax(from - high).cwiseMax(0.0).squaredNorm() >= enough;
   };
   // Signed distances of the box corners to the triangle's plane (0 for a degenerate triangle).
   const Eigen::Vector3d unit_normal = length > 0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::Zero();
