@@ -19,6 +19,22 @@ struct Simplex {
   int size = 0;
 };
 
+// The weights of the point of the affine hull of the simplex's vertices index[0..N] nearest the
+// origin: minimize |w0 + E mu| over mu, (E^T E) mu = -E^T w0. False for a degenerate face.
+template <int N>
+bool affine_minimizer(const Simplex& simplex, const int index[4], double weights[4]) {
+  Eigen::Matrix<double, 3, N> e;
+  for (int i = 1; i <= N; ++i) e.col(i - 1) = simplex.vertex[index[i]].w - simplex.vertex[index[0]].w;
+  const Eigen::Matrix<double, N, N> gram = e.transpose() * e;
+  Eigen::FullPivLU<Eigen::Matrix<double, N, N>> lu(gram);
+  lu.setThreshold(1e-12);
+  if (lu.rank() < N) return false;
+  const Eigen::Matrix<double, N, 1> mu = lu.solve(-e.transpose() * simplex.vertex[index[0]].w);
+  weights[0] = 1 - mu.sum();
+  for (int i = 1; i <= N; ++i) weights[i] = mu[i - 1];
+  return true;
+}
+
 // Nearest point of the simplex's hull to the origin; the simplex keeps only its support vertices.
 // False when the origin lies inside a full tetrahedron (overlap).
 bool reduce(Simplex& simplex, Eigen::Vector3d& v, Eigen::Vector3d& on_hull, Eigen::Vector3d& on_triangle) {
@@ -31,18 +47,10 @@ bool reduce(Simplex& simplex, Eigen::Vector3d& v, Eigen::Vector3d& on_hull, Eige
     for (int i = 0; i < m; ++i)
       if (set & (1 << i)) index[count++] = i;
     double weights[4] = {1, 0, 0, 0};
-    if (count > 1) {  // minimize |w0 + E mu| over mu: (E^T E) mu = -E^T w0
-      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;  // fixed storage, no allocation
-      Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3> e(3, count - 1);
-      for (int i = 1; i < count; ++i) e.col(i - 1) = simplex.vertex[index[i]].w - simplex.vertex[index[0]].w;
-      const Small gram = e.transpose() * e;
-      Eigen::FullPivLU<Small> lu(gram);
-      lu.setThreshold(1e-12);
-      if (lu.rank() < count - 1) continue;  // degenerate face
-      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> mu = lu.solve(-e.transpose() * simplex.vertex[index[0]].w);
-      weights[0] = 1 - mu.sum();
-      for (int i = 1; i < count; ++i) weights[i] = mu[i - 1];
-    }
+    const bool solved = count == 1 || (count == 2 ? affine_minimizer<1>(simplex, index, weights)
+                                       : count == 3 ? affine_minimizer<2>(simplex, index, weights)
+                                                    : affine_minimizer<3>(simplex, index, weights));
+    if (!solved) continue;  // degenerate face
     bool inside = true;
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int i = 0; i < count; ++i) {
