@@ -2,11 +2,14 @@
 // (Akenine-Moller) they overlap; otherwise the nearest pair of two disjoint convex polytopes is
 // a vertex-face or an edge-edge pair, so the least over triangle corners vs the box, box corners
 // vs the triangle and box edges vs triangle edges is exact; a pair whose boxes lie farther apart
-// than the best so far cannot be nearer and is skipped. The grid search measures a seed face first
+// than the best so far, or whose box corner or edge lies farther from the triangle's plane, cannot
+// be nearer and is skipped, and a triangle that an edge axis separates from the box by more than
+// the best so far is skipped before its pairs. The grid search measures a seed face first
 // (the caller's hint, else the face of the least lower bound: centroid to box minus the face's
 // reach), then the faces whose lower bound beats the best in order of it, and grows its reach
 // until every face that could be nearer than the best found lies inside it. A convex element is
-// searched the same way through its bounding box, each face then measured by GJK.
+// searched the same way through its bounding box, each face then measured by GJK on the
+// element's distinct points.
 #include "gripper/box_distance.hpp"
 
 #include <algorithm>

@@ -1,7 +1,8 @@
 // GJK on the Minkowski difference hull - triangle (Gilbert, Johnson, Keerthi 1988; van den Bergen's
 // termination by the duality gap |v|^2 - v.w, which bounds the error). The simplex's nearest point
 // to the origin by trying each of its at most 15 faces' affine minimizers and keeping the nearest
-// whose barycentric weights are all non-negative (Johnson's subalgorithm, brute force).
+// whose barycentric weights are all non-negative (Johnson's subalgorithm, brute force). The
+// triangle's plane is tried first as a separating plane.
 #include "gripper/convex_distance.hpp"
 
 #include <Eigen/Dense>
