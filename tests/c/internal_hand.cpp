@@ -360,3 +360,33 @@ TEST(FerrariCanny, ForcesSpanSpaceOnlyWhenNoPlaneHoldsThemOnOneSide) {
   EXPECT_GT(open, 200);
   EXPECT_GT(confirmed, 0.9 * open);
 }
+
+// Contacts a hair apart (three at 120 degrees, each repeated 3 or 4 times, copy k moved by
+// k (1, -2, 3) 1e-11 or 1e-9 m) stop qhull without merging (topology and precision errors), and at
+// 1e-9 with its default merging too (a wide merge): epsilon still comes out, that of the three
+// contacts alone to 1e-6.
+TEST(FerrariCanny, NearlyCoincidentContactsStillGiveTheirEpsilon) {
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int i = 0; i < 3; ++i) {
+    const double a = 2 * M_PI * i / 3;
+    points.emplace_back(0.03 * std::cos(a), 0.03 * std::sin(a), 0.0);
+    normals.emplace_back(std::cos(a), std::sin(a), 0.0);
+  }
+  tw::grasp::WrenchSpace space;
+  space.torque_scale = 0.05;
+  space.centre = Eigen::Vector3d(0.001, 0.002, 0.003);
+  const double alone = tw::grasp::ferrari_canny(points, normals, space);
+  ASSERT_GT(alone, 0.1);
+  for (double apart : {1e-11, 1e-9})
+    for (int copies : {3, 4}) {
+      std::vector<Eigen::Vector3d> near_points, near_normals;
+      for (int c = 0; c < copies; ++c)
+        for (int i = 0; i < 3; ++i) {
+          near_points.push_back(points[i] + apart * c * Eigen::Vector3d(1, -2, 3));
+          near_normals.push_back(normals[i]);
+        }
+      double epsilon = -1;
+      ASSERT_NO_THROW(epsilon = tw::grasp::ferrari_canny(near_points, near_normals, space)) << copies << " " << apart;
+      EXPECT_NEAR(epsilon, alone, 1e-6) << copies << " copies " << apart << " m apart";
+    }
+}

@@ -2,6 +2,7 @@
 // so a facet's distance from the origin is minus its offset.
 #include "grasp/ferrari_canny.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -15,9 +16,6 @@ extern "C" {
 #include "base/error.hpp"
 
 namespace tw::grasp {
-namespace {
-constexpr double kEpsilonRoundoff = 1e-12;
-}  // namespace
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const std::vector<Eigen::Vector3d>& points,
                                                           const std::vector<Eigen::Vector3d>& normals,
@@ -65,24 +63,23 @@ bool forces_span_space(const Eigen::Matrix<double, 6, Eigen::Dynamic>& wrenches)
   return true;
 }
 
-double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
-                     const WrenchSpace& space) {
-  if (!(space.torque_scale > 0) || space.edges < 3 || !(space.friction >= 0))
-    throw Error(Status::invalid_argument, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
-  Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(points, normals, space);
-  if (w.cols() < 7 || !forces_span_space(w)) return 0.0;  // the force test spares qhull most open grasps
-  // Fewer than six independent directions: some wrench cannot be resisted.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(w);
-  if (svd.rank() < 6 || svd.singularValues()(5) < 1e-9 * svd.singularValues()(0)) return 0.0;
+namespace {
+
+constexpr double kEpsilonRoundoff = 1e-12;
+
+// Builds the hull of the wrenches with qhull's `flags`: its least facet distance from the origin
+// into epsilon, qhull's messages into message; returns qhull's code.
+int least_facet_distance(Eigen::Matrix<double, 6, Eigen::Dynamic>& w, const char* flags, double& epsilon,
+                         std::string& message) {
   qhT qh_storage;
   qhT* qh = &qh_storage;
   char* messages = nullptr;
   size_t message_size = 0;
   FILE* errors = open_memstream(&messages, &message_size);
   qh_zero(qh, errors);
-  char flags[] = "qhull Qt";
-  const int code = qh_new_qhull(qh, 6, static_cast<int>(w.cols()), w.data(), False, flags, nullptr, errors);
-  double epsilon = INFINITY;
+  std::string command = flags;
+  const int code = qh_new_qhull(qh, 6, static_cast<int>(w.cols()), w.data(), False, command.data(), nullptr, errors);
+  epsilon = INFINITY;
   if (code == 0) {
     facetT* facet;
     FORALLfacets {
@@ -93,8 +90,32 @@ double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vect
   int long_blocks, long_bytes;
   qh_memfreeshort(qh, &long_blocks, &long_bytes);
   if (errors) std::fclose(errors);
-  const std::string message = messages ? messages : "";
+  message = messages ? messages : "";
   std::free(messages);
+  return code;
+}
+
+}  // namespace
+
+double ferrari_canny(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                     const WrenchSpace& space) {
+  if (!(space.torque_scale > 0) || space.edges < 3 || !(space.friction >= 0))
+    throw Error(Status::invalid_argument, "ferrari_canny: needs torque_scale > 0, edges >= 3 and friction >= 0");
+  Eigen::Matrix<double, 6, Eigen::Dynamic> w = contact_wrenches(points, normals, space);
+  if (w.cols() < 7 || !forces_span_space(w)) return 0.0;  // the force test spares qhull most open grasps
+  // Fewer than six independent directions: some wrench cannot be resisted.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(w);
+  if (svd.rank() < 6 || svd.singularValues()(5) < 1e-9 * svd.singularValues()(0)) return 0.0;
+  // Without pre-merging (Q0) qhull is about 3x faster on these 6-d hulls. Nearly coincident
+  // wrenches (contacts a hair apart) can stop it with a precision, topology or wide-facet error:
+  // then with qhull's default merging, and failing that on joggled input (QJ, off by ~1e-11).
+  std::string message;
+  double epsilon = INFINITY;
+  int code = qh_ERRprec;
+  for (const char* flags : {"qhull Qt Q0", "qhull Qt", "qhull QJ"}) {
+    if (code != qh_ERRprec && code != qh_ERRtopology && code != qh_ERRwide) break;
+    code = least_facet_distance(w, flags, epsilon, message);
+  }
   if (code == qh_ERRsingular) return 0.0;  // the wrenches lie in a hyperplane: no ball around the origin
   if (code != 0) throw Error(Status::internal, "ferrari_canny: qhull failed: " + message.substr(0, 300));
   // An origin on the hull's boundary comes out of qhull as ~1e-17 (the wrenches are of order 1).
