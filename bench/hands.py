@@ -8,7 +8,7 @@ finger (conservative advancement on distance-field bounds, exact distances with 
 contact: thinwall's own for box and convex mesh links, FCL for other shapes; closing stops at the first finger that shows the pose fails: the palm or a closed finger
 below the ground, too few fingers left to touch), collision- and ground-checked and, when every
 finger touches, scored (S_n, S_c, S_h, S_d from the contacts' own compliance blocks); the
-shortlist's full-coupling solves (batched in one multi-right-hand-side solve) and epsilon (qhull) are inside the timed plan too. Target >= 500
+shortlist's full-coupling solves (batched forward solves, the compliance Y^T Y) and epsilon (qhull) are inside the timed plan too. Target >= 500
 poses/s. With threads=1 the plan runs on the calling thread, so its thread CPU time is printed too: on a
 shared machine the wall time mostly measures the other jobs.
 

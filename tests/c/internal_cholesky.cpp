@@ -218,6 +218,28 @@ TEST(Cholesky, MultiRightHandSideSolveIsAccurateAndThreadSafe) {
   EXPECT_EQ((x3 - x).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// Half a solve gives the compliance blocks: with Y = L^-1 P B, Y^T Y equals B^T A^-1 B from full
+// solves to 1e-12 relative, repeated calls (the pool's two-stage workspace) give the same bits,
+// and an LDL^T factor (indefinite matrix) refuses it.
+TEST(Cholesky, ForwardSolveGivesBTransposeAInverseB) {
+  std::mt19937 rng(6);
+  const Eigen::SparseMatrix<double> a = shell_like(30, 20, rng, nullptr);
+  SparseCholesky f(lower_of(a), {}, 2);
+  const int n = f.size(), k = 9;
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, k);
+  Eigen::MatrixXd x(n, k), y(n, k), y2(n, k);
+  f.solve(b.data(), k, x.data());
+  f.forward_solve(b.data(), k, y.data());
+  const Eigen::MatrixXd full = b.transpose() * x, half = y.transpose() * y;
+  EXPECT_LT((half - full).norm() / full.norm(), 1e-12);
+  f.forward_solve(b.data(), k, y2.data());
+  EXPECT_EQ((y2 - y).cwiseAbs().maxCoeff(), 0.0);
+  Eigen::SparseMatrix<double> shifted = a;
+  for (int i = 0; i < n; i += 7) shifted.coeffRef(i, i) = -shifted.coeffRef(i, i);
+  ASSERT_GT(f.refactor_indefinite(lower_of(shifted), 1), 0);
+  EXPECT_THROW(f.forward_solve(b.data(), k, y.data()), tw::Error);
+}
+
 TEST(Cholesky, NegativePivotIsRefusedNamingTheEquation) {
   std::mt19937 rng(9);
   Eigen::SparseMatrix<double> a = random_spd(40, 0.05, rng);

@@ -89,6 +89,9 @@ class SparseCholesky {
 
   // X = A^-1 B for column-major n x k blocks; safe to call from several threads at once.
   void solve(const double* b, int32_t k, double* x) const;
+  // Y = L^-1 P B for the Cholesky P A P^T = L L^T (column-major n x k blocks), half a solve:
+  // B_i^T A^-1 B_j = Y_i^T Y_j. Thread-safe like solve; TW_ERR_INTERNAL for an LDL^T factor.
+  void forward_solve(const double* b, int32_t k, double* y) const;
 
   // True when entry (i, j) of A^-1 lies in the factor's pattern (inverse_entries can return it).
   bool in_pattern(int32_t i, int32_t j) const;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -211,6 +212,9 @@ struct SparseCholesky::Impl {
   int32_t ldlt_inertia() const;
   // x = A^-1 b with the LDL^T, one column: forward by supernodes, D^-1, backward (one thread).
   void ldlt_solve(const double* b, double* x) const;
+  // The Cholesky's CHOLMOD solves `systems` in turn on the column-major n x k block b into x,
+  // with a workspace from the pool (returned to it after).
+  void cholmod_solves(std::initializer_list<int> systems, const double* b, int32_t k, double* x) const;
   // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
   // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.
   void check_pivots(const LowerCsc& a) const;

@@ -4,9 +4,45 @@
 #include "fem/cholesky_impl.hpp"
 
 #include <cstring>
+#include <string>
 
 namespace tw::fem {
 using cholesky_detail::throw_cholmod;
+
+void SparseCholesky::Impl::cholmod_solves(std::initializer_list<int> systems, const double* b, int32_t k,
+                                          double* x) const {
+  std::unique_ptr<cholesky_detail::SolveWorkspace> ws;
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    if (!pool.empty()) {
+      ws = std::move(pool.back());
+      pool.pop_back();
+    }
+  }
+  if (!ws) ws = std::make_unique<cholesky_detail::SolveWorkspace>();
+  cholmod_dense rhs{};
+  rhs.nrow = static_cast<size_t>(n);
+  rhs.ncol = static_cast<size_t>(k);
+  rhs.nzmax = rhs.nrow * rhs.ncol;
+  rhs.d = rhs.nrow;
+  rhs.x = const_cast<double*>(b);  // read only
+  rhs.xtype = CHOLMOD_REAL;
+  rhs.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* in = &rhs;
+  cholmod_dense* through = nullptr;  // the previous system's result, when there are two
+  for (int system : systems) {
+    if (in == ws->x) std::swap(ws->x, through);
+    if (!cholmod_l_solve2(system, factor, in, nullptr, &ws->x, nullptr, &ws->y, &ws->e, &ws->common)) {
+      if (through) cholmod_l_free_dense(&through, &ws->common);
+      throw_cholmod(ws->common, "solve");
+    }
+    in = ws->x;
+  }
+  std::memcpy(x, ws->x->x, sizeof(double) * rhs.nzmax);
+  if (through) cholmod_l_free_dense(&through, &ws->common);
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  pool.push_back(std::move(ws));
+}
 
 void SparseCholesky::solve(const double* b, int32_t k, double* x) const {
   if (k <= 0) return;
@@ -16,30 +52,16 @@ void SparseCholesky::solve(const double* b, int32_t k, double* x) const {
     for (int32_t j = 0; j < k; ++j) m.ldlt_solve(b + static_cast<int64_t>(j) * m.n, x + static_cast<int64_t>(j) * m.n);
     return;
   }
-  std::unique_ptr<cholesky_detail::SolveWorkspace> ws;
-  {
-    std::lock_guard<std::mutex> lock(m.pool_mutex);
-    if (!m.pool.empty()) {
-      ws = std::move(m.pool.back());
-      m.pool.pop_back();
-    }
-  }
-  if (!ws) ws = std::make_unique<cholesky_detail::SolveWorkspace>();
+  m.cholmod_solves({CHOLMOD_A}, b, k, x);
+}
 
-  cholmod_dense rhs{};
-  rhs.nrow = static_cast<size_t>(m.n);
-  rhs.ncol = static_cast<size_t>(k);
-  rhs.nzmax = rhs.nrow * rhs.ncol;
-  rhs.d = rhs.nrow;
-  rhs.x = const_cast<double*>(b);  // read only
-  rhs.xtype = CHOLMOD_REAL;
-  rhs.dtype = CHOLMOD_DOUBLE;
-  if (!cholmod_l_solve2(CHOLMOD_A, m.factor, &rhs, nullptr, &ws->x, nullptr, &ws->y, &ws->e, &ws->common))
-    throw_cholmod(ws->common, "solve");
-  std::memcpy(x, ws->x->x, sizeof(double) * rhs.nzmax);
-
-  std::lock_guard<std::mutex> lock(m.pool_mutex);
-  m.pool.push_back(std::move(ws));
+void SparseCholesky::forward_solve(const double* b, int32_t k, double* y) const {
+  if (k <= 0) return;
+  const Impl& m = *impl_;
+  m.require_factor("forward_solve");
+  if (m.indefinite)
+    throw Error(Status::internal, "forward_solve: the factor is an LDL^T (refactor_indefinite), not a Cholesky");
+  m.cholmod_solves({CHOLMOD_P, CHOLMOD_L}, b, k, y);
 }
 
 }  // namespace tw::fem

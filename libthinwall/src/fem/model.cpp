@@ -455,18 +455,13 @@ void point_compliance(const Model& model, const std::vector<PointGroup>& groups,
           if (start >= 0 && w != 0)
             for (int axis = 0; axis < 3; ++axis) rhs(start + axis, offset + 3 * p + axis) += w;
         }
-    model.factor->solve(rhs.data(), static_cast<int32_t>(columns), x.data());
+    // Half a solve: with Y = L^-1 P B, the group's block B^T K^-1 B is Y^T Y.
+    model.factor->forward_solve(rhs.data(), static_cast<int32_t>(columns), x.data());
     for (size_t group = first, offset = 0; group < last; offset += 3 * groups[group++].ids.size()) {
-      const auto& ids = groups[group].ids;
-      const Eigen::Index k = static_cast<Eigen::Index>(3 * ids.size());
+      const Eigen::Index k = static_cast<Eigen::Index>(3 * groups[group].ids.size());
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(blocks[group], k, k);
-      g.setZero();
-      for (size_t q = 0; q < ids.size(); ++q)
-        for (int b = 0; b < 3; ++b) {
-          const int32_t start = model.dof_start[ids[q][b]];
-          const double w = groups[group].weights[q][b];
-          if (start >= 0 && w != 0) g.middleRows(3 * q, 3) += w * x.block(start, offset, 3, k);
-        }
+      const auto y = x.middleCols(static_cast<Eigen::Index>(offset), k);
+      g.noalias() = y.transpose() * y;
     }
     first = last;
   }

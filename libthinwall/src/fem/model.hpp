@@ -155,8 +155,9 @@ struct PointGroup {
 };
 
 // Translational compliance (3k x 3k, row-major, into blocks[g]) between the k points of each group
-// g: one solve per point and axis, all groups' columns together in multi-right-hand-side solves of
-// at most 384 columns (BLAS-3), each group's result the same to rounding as solved alone. The
+// g: one forward solve Y = L^-1 P B per point and axis (the block is Y^T Y, half a full solve),
+// all groups' columns together in multi-right-hand-side solves of at most 384 columns (BLAS-3),
+// each group's result the same to rounding as solved alone. The
 // base fixture's compliance (gc; for the free fixture use coupling(), whose rigid-mode projection
 // is per vertex pair).
 void point_compliance(const Model& model, const std::vector<PointGroup>& groups, const std::vector<double*>& blocks);
