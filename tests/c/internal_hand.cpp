@@ -274,13 +274,20 @@ TEST(MultiContact, ThreeContactsAt120DegreesOnARingStiffenedCupDifferFromTheSumO
   three_contacts_against_separate_pinches(bead_cup(), 0.06, 0.03 + 0.06 * std::tan(0.1));
 }
 
-TEST(FerrariCanny, ZeroWhenNotForceClosedPositiveGrowingWithFrictionAndInvariantUnderRigidMotion) {
-  std::vector<Eigen::Vector3d> points, normals;
+namespace {
+// Three contacts 120 degrees apart on a 30 mm ring about z, normals outward.
+void ring_contacts(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals) {
   for (int i = 0; i < 3; ++i) {
     const double a = 2 * M_PI * i / 3;
     points.emplace_back(0.03 * std::cos(a), 0.03 * std::sin(a), 0.0);
     normals.emplace_back(std::cos(a), std::sin(a), 0.0);
   }
+}
+}  // namespace
+
+TEST(FerrariCanny, ZeroWhenNotForceClosedPositiveGrowingWithFrictionAndInvariantUnderRigidMotion) {
+  std::vector<Eigen::Vector3d> points, normals;
+  ring_contacts(points, normals);
   tw::grasp::WrenchSpace space;
   space.torque_scale = 0.05;
   space.friction = 0;
@@ -325,10 +332,9 @@ TEST(FerrariCanny, ForcesSpanSpaceOnlyWhenNoPlaneHoldsThemOnOneSide) {
     return tw::grasp::forces_span_space(tw::grasp::contact_wrenches(points, normals, space));
   };
   std::vector<Eigen::Vector3d> ring_points, ring_normals, cap_points, cap_normals;
+  ring_contacts(ring_points, ring_normals);
   for (int i = 0; i < 3; ++i) {
     const double a = 2 * M_PI * i / 3;
-    ring_points.emplace_back(0.03 * std::cos(a), 0.03 * std::sin(a), 0.0);
-    ring_normals.emplace_back(std::cos(a), std::sin(a), 0.0);
     const Eigen::Vector3d n(0.6 * std::cos(a), 0.6 * std::sin(a), 0.8);
     cap_points.push_back(0.03 * n);
     cap_normals.push_back(n);
@@ -367,11 +373,7 @@ TEST(FerrariCanny, ForcesSpanSpaceOnlyWhenNoPlaneHoldsThemOnOneSide) {
 // contacts alone to 1e-6.
 TEST(FerrariCanny, NearlyCoincidentContactsStillGiveTheirEpsilon) {
   std::vector<Eigen::Vector3d> points, normals;
-  for (int i = 0; i < 3; ++i) {
-    const double a = 2 * M_PI * i / 3;
-    points.emplace_back(0.03 * std::cos(a), 0.03 * std::sin(a), 0.0);
-    normals.emplace_back(std::cos(a), std::sin(a), 0.0);
-  }
+  ring_contacts(points, normals);
   tw::grasp::WrenchSpace space;
   space.torque_scale = 0.05;
   space.centre = Eigen::Vector3d(0.001, 0.002, 0.003);
