@@ -8,12 +8,10 @@
 // (the caller's hint, else the face of the least lower bound: centroid to box minus the face's
 // reach), then the faces whose lower bound beats the best in order of it, and grows its reach
 // until every face that could be nearer than the best found lies inside it. A convex element is
-// searched the same way through its bounding box, each face then measured by GJK on the
-// element's distinct points.
+// searched the same way through its bounding box, each face then measured by GJK.
 #include "gripper/box_distance.hpp"
 
 #include <algorithm>
-#include <tuple>
 #include <utility>
 
 #include "gripper/convex_distance.hpp"
@@ -74,21 +72,6 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> nearest_on_segments(const Eigen::Vec
 // Squared distance from the point p (box frame) to the box.
 double point_box_squared_distance(const Eigen::Vector3d& half, const Eigen::Vector3d& p) {
   return (p.cwiseAbs() - half).cwiseMax(0.0).squaredNorm();
-}
-
-// The distinct points of `points` in the order they first appear (a mesh's vertices often come
-// once per face): the hull's supports, so its distances and nearest points, stay the same.
-void distinct_points(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& distinct) {
-  std::vector<int> order(points.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  auto key = [&](int i) { return std::make_tuple(points[size_t(i)].x(), points[size_t(i)].y(), points[size_t(i)].z(), i); };
-  std::sort(order.begin(), order.end(), [&](int i, int j) { return key(i) < key(j); });
-  std::vector<int> first;  // the first index of each distinct point
-  for (size_t k = 0; k < order.size(); ++k)
-    if (k == 0 || points[size_t(order[k])] != points[size_t(order[k - 1])]) first.push_back(order[k]);
-  std::sort(first.begin(), first.end());
-  distinct.clear();
-  for (const int i : first) distinct.push_back(points[size_t(i)]);
 }
 
 }  // namespace
@@ -282,14 +265,12 @@ BoxNearest FaceGrid::box_distance(const Eigen::Vector3d& half, const Eigen::Isom
 
 BoxNearest FaceGrid::convex_distance(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& half,
                                      const Eigen::Isometry3d& placed, int hint) const {
-  thread_local std::vector<Eigen::Vector3d> distinct;
-  distinct_points(points, distinct);
   return search(half, placed, hint, [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double beyond) {
     // The triangle's box against the hull's box bounds the distance before GJK.
     const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
     BoxNearest out;
     out.distance = (lo - half).cwiseMax(-half - hi).cwiseMax(0.0).norm();
-    return out.distance >= beyond ? out : hull_triangle_distance(distinct, a, b, c, beyond);
+    return out.distance >= beyond ? out : hull_triangle_distance(points, a, b, c, beyond);
   });
 }
 

@@ -2,9 +2,11 @@
 #include "gripper/collision.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <list>
 #include <mutex>
+#include <set>
 
 #include "base/error.hpp"
 #include "gripper/convex_distance.hpp"
@@ -57,6 +59,16 @@ void sample_surface(const Vertices& v, const Faces& f, double spacing, std::vect
   }
 }
 
+// The distinct rows of v less centre, in the order they first appear (a loaded mesh often repeats
+// a vertex once per face; GJK's supports, so its distances and nearest points, stay the same).
+std::vector<Eigen::Vector3d> distinct_points(const Vertices& v, const Eigen::Vector3d& centre) {
+  std::set<std::array<double, 3>> seen;
+  std::vector<Eigen::Vector3d> out;
+  for (Eigen::Index i = 0; i < v.rows(); ++i)
+    if (seen.insert({v(i, 0), v(i, 1), v(i, 2)}).second) out.push_back(v.row(i).transpose() - centre);
+  return out;
+}
+
 fcl::Transform3d to_fcl(const Pose& p) {
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() = p.linear();
@@ -86,11 +98,8 @@ GripperCollision::GripperCollision(const Model& model) {
       e.surface_point = v.row(0).transpose();
       e.points = g.vertices;
       e.half = 0.5 * (hi - lo);
-      if (g.shape == Shape::Mesh && is_convex(v, *g.faces)) {
-        auto hull = std::make_shared<std::vector<Eigen::Vector3d>>();
-        for (Eigen::Index i = 0; i < v.rows(); ++i) hull->push_back(v.row(i).transpose() - e.centre);
-        e.hull = std::move(hull);
-      }
+      if (g.shape == Shape::Mesh && is_convex(v, *g.faces))
+        e.hull = std::make_shared<std::vector<Eigen::Vector3d>>(distinct_points(v, e.centre));
       std::vector<Eigen::Vector3d> samples;
       double radius = 0;
       sample_surface(v, *g.faces, 0.003, samples, radius);

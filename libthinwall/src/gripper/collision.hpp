@@ -24,7 +24,8 @@ struct CollisionElement {
   double radius = 0;
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // a point on its surface, element frame
   std::shared_ptr<const Vertices> points;                   // its surface vertices, element frame
-  // A convex mesh element: its vertices relative to centre (else null) and its box's half extents.
+  // A convex mesh element: its distinct vertices relative to centre (else null) and its box's half
+  // extents.
   std::shared_ptr<const std::vector<Eigen::Vector3d>> hull;
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   // Surface samples (element frame) in a sphere tree: every surface point lies within its leaves.
