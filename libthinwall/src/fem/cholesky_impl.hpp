@@ -47,11 +47,13 @@ inline void start_common(cholmod_common& c) {
 struct SolveWorkspace {
   cholmod_common common;
   cholmod_dense* x = nullptr;
+  cholmod_dense* stage = nullptr;  // the first system's result when a call runs two
   cholmod_dense* y = nullptr;
   cholmod_dense* e = nullptr;
   SolveWorkspace() { start_common(common); }
   ~SolveWorkspace() {
     cholmod_l_free_dense(&x, &common);
+    cholmod_l_free_dense(&stage, &common);
     cholmod_l_free_dense(&y, &common);
     cholmod_l_free_dense(&e, &common);
     cholmod_l_finish(&common);
@@ -212,8 +214,8 @@ struct SparseCholesky::Impl {
   int32_t ldlt_inertia() const;
   // x = A^-1 b with the LDL^T, one column: forward by supernodes, D^-1, backward (one thread).
   void ldlt_solve(const double* b, double* x) const;
-  // The Cholesky's CHOLMOD solves `systems` in turn on the column-major n x k block b into x,
-  // with a workspace from the pool (returned to it after).
+  // The Cholesky's CHOLMOD solves `systems` (one or two) in turn on the column-major n x k block
+  // b into x, with a workspace from the pool (returned to it after).
   void cholmod_solves(std::initializer_list<int> systems, const double* b, int32_t k, double* x) const;
   // Refuses a numerically singular matrix: rounding leaves the pivot of an unsupported mode tiny
   // but positive, so a pivot below 1e-12 x its diagonal entry counts as not positive.

@@ -28,18 +28,16 @@ void SparseCholesky::Impl::cholmod_solves(std::initializer_list<int> systems, co
   rhs.x = const_cast<double*>(b);  // read only
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
+  // Each system but the last writes the workspace's stage, which the next one reads (at most two).
   cholmod_dense* in = &rhs;
-  cholmod_dense* through = nullptr;  // the previous system's result, when there are two
+  size_t left = systems.size();
   for (int system : systems) {
-    if (in == ws->x) std::swap(ws->x, through);
-    if (!cholmod_l_solve2(system, factor, in, nullptr, &ws->x, nullptr, &ws->y, &ws->e, &ws->common)) {
-      if (through) cholmod_l_free_dense(&through, &ws->common);
+    cholmod_dense** out = --left == 0 ? &ws->x : &ws->stage;
+    if (!cholmod_l_solve2(system, factor, in, nullptr, out, nullptr, &ws->y, &ws->e, &ws->common))
       throw_cholmod(ws->common, "solve");
-    }
-    in = ws->x;
+    in = *out;
   }
   std::memcpy(x, ws->x->x, sizeof(double) * rhs.nzmax);
-  if (through) cholmod_l_free_dense(&through, &ws->common);
   std::lock_guard<std::mutex> lock(pool_mutex);
   pool.push_back(std::move(ws));
 }
