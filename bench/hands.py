@@ -10,7 +10,9 @@ below the ground, too few fingers left to touch), collision- and ground-checked 
 finger touches, scored (S_n, S_c, S_h, S_d from the contacts' own compliance blocks); the
 shortlist's full-coupling solves (batched forward solves, the compliance Y^T Y) and epsilon (qhull) are inside the timed plan too. Target >= 500
 poses/s. With threads=1 the plan runs on the calling thread, so its thread CPU time is printed too: on a
-shared machine the wall time mostly measures the other jobs.
+shared machine the wall time mostly measures the other jobs. It then plans again twice (its object set-up
+cached), with the default shortlist and with a shortlist of one, and prints the difference (the
+shortlist's coupling and epsilon; one run each, so noisy) and epsilon's time per call.
 
     python bench/hands.py [--approaches 48] [--rolls 6] [--threads 1]
 """
@@ -21,7 +23,10 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 import thinwall
+from thinwall.hand import ferrari_canny
 
 ROOT = Path(__file__).resolve().parents[1]
 ASSETS = Path(os.environ.get("THINWALL_ASSETS", ROOT.parent / "shared" / "assets"))  # env: a worktree elsewhere
@@ -68,6 +73,25 @@ def main() -> int:
         best = grasps[0]
         print(f"best      S_G {best.S_G:.3f}, epsilon {best.epsilon:.4f}, {len(best.contacts)} contacts, "
               f"max |u| {best.deformation * 1e3:.3f} mm")
+        # Where the plan's serial tail goes: the plan again (its object set-up now cached) against the
+        # same plan with a shortlist of one, and epsilon alone.
+        def replan_cpu(**shortlist):
+            cpu = time.thread_time()
+            thinwall.plan(smap, hand, top=10, approaches=args.approaches, rolls=args.rolls,
+                          threads=args.threads, **shortlist)
+            return time.thread_time() - cpu
+        again_cpu, lean_cpu = replan_cpu(), replan_cpu(shortlist=1)
+        vertices, areas = np.asarray(mesh.vertices), np.asarray(mesh.areas)
+        centroid = areas @ vertices / areas.sum()
+        points, normals = [c["point"] for c in best.contacts], [c["normal"] for c in best.contacts]
+        cpu, calls = time.thread_time(), 200
+        for _ in range(calls):
+            ferrari_canny(points, normals, centre=centroid,
+                          torque_scale=float(np.linalg.norm(vertices - centroid, axis=1).max()))
+        epsilon_ms = (time.thread_time() - cpu) / calls * 1e3
+        print(f"shortlist {p['coupled']} through the coupling and epsilon: {again_cpu - lean_cpu:.3f} s of the "
+              f"plan's CPU (set-up cached: {again_cpu:.3f} s; a shortlist of 1: {lean_cpu:.3f} s); "
+              f"epsilon {epsilon_ms:.2f} ms per call")
 
     if Path(args.reference).is_file():
         jaw = thinwall.Gripper.from_urdf(args.reference)
