@@ -102,6 +102,11 @@ std::vector<Case> corpus() {
       {"short.off", "OFF\n3 2 0\n0 0 0\n0.1 0 0\n0 0.1 0\n3 0 1 2\n", TW_ERR_PARSE, "face 1 is missing"},
       {"ten_million.off", "OFF\n10000000 1 0\n0 0 0\n0.1 0 0\n0 0.1 0\n3 0 1 2\n", TW_ERR_PARSE, "10000000 vertices"},
       {"ten_million.ply", ply_header, TW_ERR_PARSE, "truncated"},
+      {"huge_index.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n0.1 0 0\n0 0.1 0\n"
+       "3 0 44444444444444444444444444444444444440 2\n",
+       TW_ERR_PARSE, "PLY face 0 uses vertex"},
       {"ten_million.gltf", ten_million_gltf, TW_ERR_PARSE, "runs past the end of bufferView 0"},
       {"vertices_only.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\n", TW_ERR_PARSE, "no faces"},
       {"garbage_after_solid.stl", "solid x\nthis is not a facet\n", TW_ERR_PARSE, ""},

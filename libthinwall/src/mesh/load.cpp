@@ -193,15 +193,16 @@ void read_ply(const std::string& path, Vertices& vertices, Faces& faces) {
         const bool corners = is_face && (p.name == "vertex_indices" || p.name == "vertex_index");
         for (int64_t k = 0; k < static_cast<int64_t>(n); ++k) {
           const double index = value(p.type);
-          if (corners) polygon.push_back(static_cast<int64_t>(index));
+          if (!corners) continue;
+          // Checked before the cast: a text index like 4e37 does not fit any integer (fuzz_mesh).
+          if (!(index >= 0 && index <= 2147483647))
+            parse_error(path, "PLY face " + std::to_string(i) + " uses vertex " + std::to_string(index));
+          polygon.push_back(static_cast<int64_t>(index));
         }
       }
       if (is_vertex) points.insert(points.end(), xyz, xyz + 3);
       for (size_t k = 1; k + 1 < polygon.size(); ++k)
-        for (int64_t corner : {polygon[0], polygon[k], polygon[k + 1]}) {
-          if (corner < 0 || corner > 2147483647) parse_error(path, "PLY face " + std::to_string(i) + " uses vertex " + std::to_string(corner));
-          triangles.push_back(static_cast<int32_t>(corner));
-        }
+        for (int64_t corner : {polygon[0], polygon[k], polygon[k + 1]}) triangles.push_back(static_cast<int32_t>(corner));
     }
   }
   if (points.size() / 3 > 2147483647ull) parse_error(path, "more than 2^31 vertices");
